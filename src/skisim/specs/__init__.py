@@ -1,0 +1,7 @@
+"""The vocabulary of skisim: frozen, validated model specifications in SI units."""
+
+from .load import StaticLoad
+from .ski import Ski, SpecError, circle_through_three_points
+from .snow import Slope, Snow
+
+__all__ = ["Ski", "Snow", "Slope", "StaticLoad", "SpecError", "circle_through_three_points"]
