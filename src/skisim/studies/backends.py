@@ -1,0 +1,163 @@
+"""Where the cases run: this process, local worker processes, or a dask.distributed cluster.
+
+Every backend takes batches of cases and yields each batch's records as soon as that batch is
+done (in completion order, not submission order), so the runner can store them at once. A lost
+worker or scheduler connection ends the iteration with :class:`StudyInterrupted`; the batches
+already yielded are safe in the cache.
+
+- :class:`SerialBackend` (``workers=0``): in this process, for debugging.
+- :class:`ProcessBackend` (default): ``concurrent.futures.ProcessPoolExecutor`` with one process
+  per core (or ``workers``).
+- :class:`DaskBackend`: ``scheduler="tcp://host:8786"`` connects to a running dask.distributed
+  scheduler (its workers must have skisim installed); ``scheduler="local"`` starts a
+  ``distributed.LocalCluster`` with ``workers`` single-threaded worker processes.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterator
+
+from .cases import run_batch
+
+Batch = list[tuple[str, dict]]
+
+
+class StudyInterrupted(RuntimeError):
+    """The study stopped before all cases ran (lost worker or scheduler, Ctrl-C).
+
+    Every case finished before the interruption is in the cache; running the same study again
+    resumes where it stopped.
+    """
+
+
+def default_workers() -> int:
+    """One worker per core available to this process."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+class SerialBackend:
+    """Run the batches in this process, one after the other."""
+
+    name = "serial"
+    workers = 1
+
+    def run(self, command: str, batches: list[Batch],
+            case_function: Callable | None) -> Iterator[list[dict]]:
+        for batch in batches:
+            yield run_batch(command, batch, case_function)
+
+    def close(self) -> None:
+        pass
+
+
+class ProcessBackend:
+    """Run the batches in local worker processes (``ProcessPoolExecutor``).
+
+    Parameters
+    ----------
+    workers : int, optional
+        Number of processes; default one per core.
+    """
+
+    name = "processes"
+
+    def __init__(self, workers: int | None = None):
+        self.workers = default_workers() if workers is None else int(workers)
+        self._executor = None
+
+    def run(self, command: str, batches: list[Batch],
+            case_function: Callable | None) -> Iterator[list[dict]]:
+        import concurrent.futures as cf
+        from concurrent.futures.process import BrokenProcessPool
+
+        self._executor = cf.ProcessPoolExecutor(max_workers=self.workers)
+        futures = [self._executor.submit(run_batch, command, batch, case_function)
+                   for batch in batches]
+        try:
+            for future in cf.as_completed(futures):
+                yield future.result()
+        except BrokenProcessPool as exc:
+            raise StudyInterrupted(
+                f"a worker process died ({exc}); finished cases are cached") from exc
+
+    def close(self) -> None:
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
+
+
+class DaskBackend:
+    """Run the batches on a dask.distributed cluster.
+
+    Parameters
+    ----------
+    scheduler : str
+        ``"tcp://host:port"`` of a running scheduler, or ``"local"`` to start a LocalCluster.
+    workers : int, optional
+        For ``"local"`` only: number of worker processes (default one per core).
+    """
+
+    name = "dask"
+
+    def __init__(self, scheduler: str, workers: int | None = None):
+        from distributed import Client, LocalCluster
+
+        self.scheduler = scheduler
+        self._cluster = None
+        if scheduler == "local":
+            n = default_workers() if workers is None else int(workers)
+            self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                         dashboard_address=None)
+            self._client = Client(self._cluster)
+        else:
+            try:
+                self._client = Client(scheduler, timeout=20)
+            except OSError as exc:
+                raise StudyInterrupted(
+                    f"cannot reach the dask scheduler at {scheduler}: {exc}") from exc
+        self.workers = max(1, sum(self._client.nthreads().values()))
+
+    def run(self, command: str, batches: list[Batch],
+            case_function: Callable | None) -> Iterator[list[dict]]:
+        from distributed import as_completed
+
+        futures = [self._client.submit(run_batch, command, batch, case_function, pure=False)
+                   for batch in batches]
+        self._futures = futures
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        except (OSError, RuntimeError, TimeoutError) as exc:
+            # KilledWorker, CancelledError (lost scheduler) and comm errors all land here
+            raise StudyInterrupted(f"the dask cluster failed ({type(exc).__name__}: {exc}); "
+                                   "finished cases are cached") from exc
+        except Exception as exc:
+            if type(exc).__name__ in ("KilledWorker", "CancelledError", "FutureCancelledError"):
+                raise StudyInterrupted(
+                    f"the dask cluster failed ({type(exc).__name__}: {exc}); "
+                    "finished cases are cached") from exc
+            raise
+
+    def close(self) -> None:
+        futures = getattr(self, "_futures", None)
+        if futures:
+            try:
+                self._client.cancel(futures)
+            except Exception:  # the connection may already be gone
+                pass
+        self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+
+def make_backend(workers: int | None = None, scheduler: str | None = None):
+    """The backend for the command-line options ``--workers`` and ``--scheduler``."""
+    if scheduler:
+        return DaskBackend(scheduler, workers)
+    if workers == 0:
+        return SerialBackend()
+    return ProcessBackend(workers)

@@ -1,0 +1,90 @@
+"""Running cases in a worker: the default case function and batches of cases.
+
+Everything here must be importable and picklable by reference, because it runs in worker
+processes (local processes or dask.distributed workers on other machines).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+
+def run_case(command: str, config: dict) -> dict:
+    """Run one case through :func:`skisim.api.run` and return its scalar summary.
+
+    Parameters
+    ----------
+    command : str
+        ``"pressure"`` (statics) or ``"turn"`` (dynamics).
+    config : dict
+        The fully resolved config of the case.
+    """
+    from skisim import api
+
+    summary, _dataset = api.run(command, config)
+    return summary
+
+
+def scalar_metrics(summary) -> dict:
+    """The scalar entries of a case summary (numbers, booleans, strings) as JSON-able values.
+
+    Arrays of size 1 count as scalars; other arrays, lists and nested tables are left out (they
+    belong in the per-case dataset, not in the study table). Non-finite floats are kept as
+    ``float("nan")`` / ``inf``.
+    """
+    if isinstance(summary, tuple) and len(summary) == 2 and isinstance(summary[0], dict):
+        summary = summary[0]
+    if not isinstance(summary, dict):
+        raise TypeError(f"a case function must return a dict of metrics, got {type(summary)!r}")
+    metrics = {}
+    for name, value in summary.items():
+        if isinstance(value, np.ndarray) and value.size == 1:
+            value = value.reshape(()).item()
+        elif isinstance(value, np.generic):
+            value = value.item()
+        if isinstance(value, bool):
+            metrics[name] = value
+        elif isinstance(value, int):
+            metrics[name] = value
+        elif isinstance(value, float):
+            metrics[name] = value if math.isfinite(value) else float(value)
+        elif isinstance(value, str):
+            metrics[name] = value
+    return metrics
+
+
+def run_batch(command: str, items: list[tuple[str, dict]],
+              case_function: Callable[[str, dict], dict] | None = None) -> list[dict]:
+    """Run several cases one after the other; a failing case is recorded, not raised.
+
+    Parameters
+    ----------
+    command : str
+    items : list of (key, config)
+        Cache key and resolved config of each case.
+    case_function : callable, optional
+        ``case_function(command, config) -> dict`` of metrics; default :func:`run_case`.
+
+    Returns
+    -------
+    list of dict
+        One record per case: ``key``, ``status`` ("ok" or "failed"), ``metrics``, ``error``
+        (``"ExceptionType: message"`` or None) and ``elapsed_s`` [s].
+    """
+    function = run_case if case_function is None else case_function
+    records = []
+    for key, config in items:
+        start = time.perf_counter()
+        try:
+            metrics = scalar_metrics(function(command, config))
+            status, error = "ok", None
+        except Exception as exc:  # a failing case must not stop the others
+            metrics, status = {}, "failed"
+            error = f"{type(exc).__name__}: {exc}"
+        records.append({"key": key, "status": status, "metrics": metrics, "error": error,
+                        "elapsed_s": time.perf_counter() - start})
+    return records

@@ -1,0 +1,241 @@
+"""The general study runner: resolve all cases, skip cached ones, run the rest, assemble results.
+
+:func:`run_study` is what ``skisim study`` calls. Its steps:
+
+1. resolve every case's config (:func:`~skisim.studies.spec.resolve_cases`) — a bad key or value
+   in any case raises :class:`~skisim.specs.SpecError` before anything runs;
+2. key each case by the SHA-256 of command + resolved config + skisim version, and read the cache
+   ``<out>/cases/<key>.json``; valid records are reused (failed ones too, unless
+   ``retry_failed``), truncated or corrupted ones are recomputed;
+3. send the remaining cases in batches to a backend (local processes, dask.distributed, or this
+   process) and store each record atomically as its batch returns, with a tqdm progress bar (ETA
+   and failure count);
+4. write ``study.nc`` and ``study.csv`` and call the study's post-processing hook, if any.
+
+An interruption (Ctrl-C, a killed worker, a lost scheduler) stops the run after storing every
+finished case and raises :class:`~skisim.studies.backends.StudyInterrupted` (or re-raises
+KeyboardInterrupt); running the same study again resumes.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .backends import StudyInterrupted, make_backend
+from .cache import atomic_write_text, case_key, read_record, write_record
+from .results import assemble_dataset, write_csv, write_netcdf
+from .spec import Study, resolve_cases
+
+# rough wall time of one case per command, to size batches so that per-task overhead is small
+NOMINAL_CASE_SECONDS = {"pressure": 0.015, "turn": 2.0}
+TARGET_BATCH_SECONDS = 0.25
+BATCHES_PER_WORKER = 4
+
+
+@dataclass
+class StudyResult:
+    """What a study run produced.
+
+    Attributes
+    ----------
+    dataset : xarray.Dataset or None
+        The assembled results (None if the run was interrupted).
+    out_dir : Path
+    n_cases, n_computed, n_cached : int
+        Cases in the study, computed in this run, and taken from the cache.
+    failures : list of dict
+        ``case``, ``overrides`` and ``error`` of every failed case.
+    wall_s : float
+        Wall time of this run. [s]
+    files : dict
+        Name -> path of the files written.
+    """
+
+    dataset: object
+    out_dir: Path
+    n_cases: int
+    n_computed: int
+    n_cached: int
+    failures: list = field(default_factory=list)
+    wall_s: float = 0.0
+    files: dict = field(default_factory=dict)
+    backend: str = ""
+    workers: int = 0
+    batch_size: int = 1
+
+    def summary(self) -> dict:
+        """JSON-able summary (what ``skisim study --json`` prints)."""
+        return {
+            "out_dir": str(self.out_dir),
+            "n_cases": self.n_cases,
+            "n_computed": self.n_computed,
+            "n_cached": self.n_cached,
+            "n_failed": len(self.failures),
+            "failures": self.failures,
+            "wall_time_s": self.wall_s,
+            "cases_per_s": (self.n_computed / self.wall_s) if self.wall_s > 0 else None,
+            "backend": self.backend,
+            "workers": self.workers,
+            "batch_size": self.batch_size,
+            "files": {k: str(v) for k, v in self.files.items()},
+        }
+
+
+def choose_batch_size(command: str, n_todo: int, workers: int, requested: int | None = None
+                      ) -> int:
+    """Cases per task: enough work per task to hide the overhead, enough tasks to balance.
+
+    Notes
+    -----
+    b = min(ceil(T_target / t_case), ceil(n / (4 W))), at least 1, with T_target = 0.25 s, the
+    nominal case time t_case of the command and W workers. A statics case (about 15 ms) gets
+    about 17 cases per task, a turn (seconds) one.
+    """
+    if requested:
+        return int(requested)
+    per_case = NOMINAL_CASE_SECONDS.get(command, 1.0)
+    by_cost = math.ceil(TARGET_BATCH_SECONDS / per_case)
+    by_balance = math.ceil(max(n_todo, 1) / (BATCHES_PER_WORKER * max(workers, 1)))
+    return max(1, min(by_cost, by_balance))
+
+
+def load_hook(spec: str | Callable | None) -> Callable | None:
+    """A post-processing hook from ``"package.module:function"`` (or a callable)."""
+    if spec is None or callable(spec):
+        return spec
+    module_name, _, function_name = spec.partition(":")
+    return getattr(importlib.import_module(module_name), function_name)
+
+
+def _progress_bar(total: int, initial: int, name: str, enabled: bool):
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, initial=initial, desc=name, unit="case", disable=not enabled,
+                dynamic_ncols=True, smoothing=0.1)
+
+
+def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
+              scheduler: str | None = None, case_function: Callable | None = None,
+              resolver: Callable | None = None, overrides: tuple[str, ...] = (),
+              batch_size: int | None = None, progress: bool = True,
+              retry_failed: bool = False, postprocess: str | Callable | None = None,
+              backend=None) -> StudyResult:
+    """Run a study with caching and resume; see the module docstring.
+
+    Parameters
+    ----------
+    study : Study
+    out_dir : str or Path
+        Study directory: ``cases/`` (the cache), ``study.nc``, ``study.csv``, ``summary.json``.
+    workers : int, optional
+        Local worker processes (default one per core; 0 runs in this process), or the number of
+        LocalCluster workers with ``scheduler="local"``.
+    scheduler : str, optional
+        ``"tcp://host:port"`` of a dask.distributed scheduler, or ``"local"``.
+    case_function : callable, optional
+        ``case_function(command, config) -> dict``; default runs :func:`skisim.api.run`. Must be
+        picklable (a module-level function) for worker processes.
+    resolver : callable, optional
+        ``resolver(base, overrides) -> dict``; default :func:`skisim.io.config.load_config`.
+    overrides : tuple of str
+        ``--set`` strings applied to every case.
+    batch_size : int, optional
+        Cases per task (default :func:`choose_batch_size`).
+    progress : bool
+        Show a tqdm progress bar (stderr).
+    retry_failed : bool
+        Recompute cases whose cached record says they failed.
+    postprocess : str or callable, optional
+        Hook ``hook(dataset, out_dir) -> dict | list | None`` of written files; default the
+        study's ``postprocess``.
+    backend : object, optional
+        A ready backend (overrides ``workers`` and ``scheduler``).
+    """
+    from skisim import __version__
+
+    started = time.perf_counter()
+    out = Path(out_dir)
+    configs = resolve_cases(study, resolver, tuple(overrides))  # raises before anything runs
+    hook = load_hook(postprocess if postprocess is not None else study.postprocess)
+    keys = [case_key(study.command, cfg, __version__) for cfg in configs]
+    cache_dir = out / "cases"
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out / "study.json", json.dumps({
+        "name": study.name, "command": study.command, "source": study.source,
+        "study": study.document, "overrides": list(overrides), "skisim_version": __version__,
+        "cases": [{"case": i, "overrides": c, "key": k}
+                  for i, (c, k) in enumerate(zip(study.cases, keys, strict=True))],
+    }, indent=1, default=str))
+
+    records: dict[str, dict] = {}
+    todo: dict[str, dict] = {}
+    for key, cfg in zip(keys, configs, strict=True):
+        if key in records or key in todo:
+            continue  # the same config twice in one study: computed once
+        record = read_record(cache_dir, key)
+        if record is not None and (record["status"] == "ok" or not retry_failed):
+            records[key] = record
+        else:
+            todo[key] = cfg
+    n_unique = len(records) + len(todo)
+    n_cached = len(records)
+
+    if backend is None:
+        backend = make_backend(0 if not todo and not scheduler else workers,
+                               scheduler if todo else None)
+    size = choose_batch_size(study.command, len(todo), backend.workers,
+                             batch_size or study.batch_size)
+    items = list(todo.items())
+    batches = [items[i:i + size] for i in range(0, len(items), size)]
+
+    bar = _progress_bar(n_unique, n_cached, study.name, progress)
+    n_failed = sum(r["status"] == "failed" for r in records.values())
+    bar.set_postfix(failed=n_failed)
+    n_computed = 0
+    try:
+        for batch_records in backend.run(study.command, batches, case_function):
+            for record in batch_records:
+                record["skisim_version"] = __version__
+                write_record(cache_dir, record)
+                records[record["key"]] = record
+                n_computed += 1
+                n_failed += record["status"] == "failed"
+            bar.update(len(batch_records))
+            bar.set_postfix(failed=n_failed)
+    except (KeyboardInterrupt, StudyInterrupted) as exc:
+        bar.close()
+        backend.close()
+        remaining = n_unique - len(records)
+        message = (f"study {study.name!r} interrupted: {len(records)} of {n_unique} cases "
+                   f"done, {remaining} left; run the same command again to resume")
+        if isinstance(exc, KeyboardInterrupt):
+            raise KeyboardInterrupt(message) from exc
+        raise StudyInterrupted(f"{exc}\n{message}") from exc
+    finally:
+        bar.close()
+    backend.close()
+
+    dataset = assemble_dataset(study, configs, keys, records, __version__)
+    files = {"study.nc": write_netcdf(dataset, out / "study.nc"),
+             "study.csv": write_csv(dataset, out / "study.csv")}
+    failures = [{"case": i, "overrides": study.cases[i], "error": records[k]["error"]}
+                for i, k in enumerate(keys) if records[k]["status"] == "failed"]
+    result = StudyResult(dataset=dataset, out_dir=out, n_cases=len(keys), n_computed=n_computed,
+                         n_cached=n_cached, failures=failures, backend=backend.name,
+                         workers=backend.workers, batch_size=size)
+    if hook is not None:
+        extra = hook(dataset, out)
+        if isinstance(extra, dict):
+            files.update({str(k): Path(v) for k, v in extra.items()})
+        elif extra:
+            files.update({Path(p).name: Path(p) for p in extra})
+    result.files = files
+    result.wall_s = time.perf_counter() - started
+    atomic_write_text(out / "summary.json", json.dumps(result.summary(), indent=1, default=str))
+    return result

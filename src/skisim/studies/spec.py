@@ -1,0 +1,230 @@
+"""Study files: what to run (command, base config, axes) before anything runs.
+
+A study file is TOML::
+
+    command = "pressure"              # or "turn"
+    base = "case.toml"                # relative to the study file, or absolute ...
+    # ... or an embedded [base] table holding the config itself
+    name = "fz-k"                     # optional; default: the file's stem
+    description = "..."               # optional
+    postprocess = "module:function"   # optional hook called with (dataset, out_dir)
+    batch_size = 20                   # optional: cases sent to a worker at once
+
+    [axes]
+    "load.Fz" = [1500, 2000]
+    "snow.k" = [5e7, 1e8]             # full grid by default: 4 cases
+
+See :mod:`skisim.studies.axes` for ranges, zipped axes and seeded samples. :func:`load_study`
+reads and checks the file (unknown keys are rejected with the valid ones) and expands the cases;
+:func:`resolve_cases` resolves every case's config before anything runs, so a bad key or value in
+any case stops the study at once.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from skisim.specs import SpecError
+
+from .axes import Dimension, expand, parse_axes, sample_dimension, swept_keys
+
+STUDY_KEYS = ("command", "base", "name", "description", "postprocess", "batch_size", "axes",
+              "sample")
+COMMANDS = ("pressure", "turn")
+
+
+@dataclass(frozen=True)
+class Study:
+    """A parsed study: the command, its base config and the cases' overrides.
+
+    Parameters
+    ----------
+    name : str
+        Name of the study (used for the default output directory and in reports).
+    command : str
+        The case command, ``"pressure"`` or ``"turn"``.
+    base : str or dict
+        The base config: a TOML path (absolute) or an embedded config table.
+    dimensions : list of Dimension
+        Grid dimensions (axes, zipped groups, samples), in order.
+    cases : list of dict
+        Overrides of every case, ``{dotted_key: value}`` (the full grid of ``dimensions``).
+    description, postprocess : str or None
+    batch_size : int or None
+        Cases per task sent to a worker (None: chosen by the runner from the command's cost).
+    source : str
+        Where the study came from (a path or ``builtin:<name>``).
+    document : dict
+        The study file as parsed (for provenance).
+    """
+
+    name: str
+    command: str
+    base: str | dict
+    dimensions: list[Dimension]
+    cases: list[dict]
+    description: str | None = None
+    postprocess: str | None = None
+    batch_size: int | None = None
+    source: str = "<dict>"
+    document: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def swept(self) -> list[str]:
+        """Dotted config keys varied by the study, in order."""
+        return swept_keys(self.dimensions)
+
+    @property
+    def grid_shape(self) -> tuple[int, ...]:
+        """Number of steps of each dimension (their product is the number of cases)."""
+        return tuple(len(d) for d in self.dimensions)
+
+
+def read_study_file(path: str | Path) -> dict:
+    """Parse a study TOML file; a syntax error becomes a SpecError naming the file."""
+    path = Path(path)
+    try:
+        with path.open("rb") as handle:
+            return tomllib.load(handle)
+    except FileNotFoundError as exc:
+        raise SpecError("study", str(path), "no such study file") from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError("study", str(path), f"is not valid TOML: {exc}") from exc
+
+
+def load_study(source: str | Path | dict, *, name: str | None = None,
+               base_dir: str | Path | None = None) -> Study:
+    """Read and check a study (file path, built-in name, or parsed dict) and expand its cases.
+
+    Parameters
+    ----------
+    source : str, Path or dict
+        A study TOML path, the name of a built-in study (``"seed001-table1"``), or a parsed study.
+    name : str, optional
+        Overrides the study's name.
+    base_dir : str or Path, optional
+        Directory against which a relative ``base`` path is resolved when ``source`` is a dict
+        (default: the current directory). For a file it is the file's directory.
+
+    Returns
+    -------
+    Study
+    """
+    from .builtin import BUILTIN_STUDIES, builtin_document
+
+    if isinstance(source, dict):
+        document, origin = source, "<dict>"
+        default_name = "study"
+        folder = Path(base_dir) if base_dir is not None else Path.cwd()
+    elif isinstance(source, str) and source in BUILTIN_STUDIES:
+        document, origin = builtin_document(source), f"builtin:{source}"
+        default_name = source
+        folder = Path(base_dir) if base_dir is not None else Path.cwd()
+    else:
+        path = Path(source)
+        if not path.exists() and isinstance(source, str) and not source.endswith(".toml"):
+            raise SpecError("study", source,
+                            "no such study file or built-in study; built-in studies: "
+                            + ", ".join(sorted(BUILTIN_STUDIES)))
+        document, origin = read_study_file(path), str(path.resolve())
+        default_name = path.stem
+        folder = path.resolve().parent
+    return study_from_document(document, folder=folder, origin=origin,
+                               name=name or document.get("name") or default_name)
+
+
+def study_from_document(document: dict, *, folder: Path, origin: str, name: str) -> Study:
+    """Check a parsed study document and build the :class:`Study` (pure, no solver runs)."""
+    if not isinstance(document, dict):
+        raise SpecError("study", document, "must be a table")
+    unknown = [k for k in document if k not in STUDY_KEYS]
+    if unknown:
+        raise SpecError(unknown[0], document[unknown[0]],
+                        f"unknown study key; valid keys: {', '.join(STUDY_KEYS)}")
+    command = document.get("command")
+    if command not in COMMANDS:
+        raise SpecError("command", command, f"must be one of {', '.join(COMMANDS)}")
+    base = document.get("base")
+    if isinstance(base, str):
+        base_path = Path(base).expanduser()
+        if not base_path.is_absolute():
+            base_path = folder / base_path
+        if not base_path.is_file():
+            raise SpecError("base", base, f"no such config file ({base_path})")
+        base = str(base_path.resolve())
+    elif not isinstance(base, dict):
+        raise SpecError("base", base,
+                        'give base = "case.toml" (relative to the study file) or a [base] table')
+    batch_size = document.get("batch_size")
+    if batch_size is not None and (isinstance(batch_size, bool) or not isinstance(batch_size, int)
+                                   or batch_size < 1):
+        raise SpecError("batch_size", batch_size, "must be a whole number >= 1")
+    for key in ("name", "description", "postprocess"):
+        if key in document and not isinstance(document[key], str):
+            raise SpecError(key, document[key], "must be a string")
+    postprocess = document.get("postprocess")
+    if postprocess is not None and ":" not in postprocess:
+        raise SpecError("postprocess", postprocess, 'must be "package.module:function"')
+    dimensions = parse_axes(document.get("axes"))
+    sampled = sample_dimension(document.get("sample"))
+    if sampled is not None:
+        repeated = set(sampled.keys) & set(swept_keys(dimensions))
+        if repeated:
+            key = sorted(repeated)[0]
+            raise SpecError(f"sample.ranges.{key}", key, "this key is also varied by [axes]")
+        dimensions.append(sampled)
+    return Study(name=name, command=command, base=base, dimensions=dimensions,
+                 cases=expand(dimensions), description=document.get("description"),
+                 postprocess=postprocess, batch_size=batch_size, source=origin,
+                 document=document)
+
+
+def resolve_with_config_loader(base: str | dict, overrides: dict, extra: tuple[str, ...] = (),
+                               command: str | None = None) -> dict:
+    """Resolve one case's config with :func:`skisim.io.config.load_config`.
+
+    The study-wide ``extra`` overrides (``--set`` strings) are applied first, then the case's
+    ``{dotted_key: value}`` overrides, exactly like ``--set`` values: unit strings and every rule
+    of the config apply, and an unknown key is rejected with the list of valid ones.
+    """
+    from skisim.io.config import load_config, parse_override
+
+    merged = dict(parse_override(text) for text in extra)
+    merged.update(overrides)
+    return load_config(base, merged, command=command)
+
+
+def resolve_cases(study: Study, resolver: Callable[[str | dict, dict], dict] | None = None,
+                  extra_overrides: tuple[str, ...] = ()) -> list[dict]:
+    """Resolved config of every case, computed before anything runs.
+
+    Parameters
+    ----------
+    study : Study
+    resolver : callable, optional
+        ``resolver(base, overrides) -> dict``; default :func:`resolve_with_config_loader`.
+    extra_overrides : tuple of str
+        ``--set`` strings applied to every case (the command line's).
+
+    Raises
+    ------
+    SpecError
+        For the first case whose config is invalid; the reason says which case.
+    """
+    configs = []
+    for index, overrides in enumerate(study.cases):
+        try:
+            if resolver is None:
+                config = resolve_with_config_loader(study.base, overrides, tuple(extra_overrides),
+                                                    study.command)
+            else:
+                config = resolver(study.base, overrides)
+        except SpecError as exc:
+            where = ", ".join(f"{k}={v!r}" for k, v in overrides.items()) or "base config"
+            raise SpecError(exc.field, exc.value,
+                            f"{exc.reason} (study case {index}: {where})") from exc
+        configs.append(config)
+    return configs
