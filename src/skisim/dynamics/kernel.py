@@ -1,0 +1,404 @@
+"""The per-step snow-contact kernel: MuJoCo state in, ``xfrc_applied`` out.
+
+Two implementations of the same law (``docs/theory/snow_contact.md``):
+
+* :func:`contact_forces_reference` — plain numpy, vectorised over sub-segments, built from the
+  force laws of :mod:`skisim.snow`. Readable; the reference the fast kernel is tested against.
+* :func:`contact_forces_numba` — one ``numba.njit`` call per time step, reading ``xpos``,
+  ``xmat``, ``xipos``, ``cvel``, ``subtree_com`` and writing ``xfrc_applied`` in place.
+
+Layout of the static data (built once by :mod:`skisim.dynamics.model`):
+
+``sub_int`` (K, 3) int64
+    MuJoCo body id of the sub-segment's segment; body id of the previous and next segment along
+    the ski (towards the tail / tip), -1 at the ends.
+``sub_float`` (K, 6) float64
+    Offset ``s`` of the sub-segment centre from the segment origin along the segment's x axis;
+    segment length; sub-segment length L; half width w; dw/dxi; xi of the sub-segment centre.
+``ski_start`` (n_ski + 1,) int64
+    Sub-segments of ski i are ``ski_start[i]:ski_start[i+1]``, ordered from tail to tip.
+``params`` (N_PARAMS,) float64
+    See the ``P_*`` indices below.
+
+Per sub-segment diagnostics are written to ``out`` (K, N_OUT), see the ``O_*`` indices.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..snow import laws
+
+# ------------------------------------------------------------------ parameter vector indices
+P_HARDNESS, P_SHEAR, P_MU0, P_MU1, P_F1, P_F2, P_RULE, P_V_SHEAR, P_V_FRICTION, \
+    P_DAMPING, P_SMOOTH, P_DRAG_BODY, P_DRAG_AREA, P_AIR_DENSITY = range(14)
+N_PARAMS = 14
+
+# ------------------------------------------------------------------ output column indices
+O_DEPTH, O_NORMAL, O_LATERAL, O_SHEAR_USE, O_UNLOAD, O_LAT_VEL, O_FRICTION, O_EDGE_ANGLE = range(8)
+N_OUT = 8
+OUTPUT_NAMES = ("penetration", "normal_force", "lateral_force", "shear_utilisation",
+                "unloading_factor", "lateral_velocity", "friction_force", "local_edge_angle")
+
+
+def _axes(xmat, body):
+    m = xmat[body].reshape(3, 3)
+    return m[:, 0], m[:, 1], m[:, 2]
+
+
+def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
+                             sub_int, sub_float, ski_start, params):
+    """Snow contact forces on all sub-segments: the numpy reference.
+
+    Parameters
+    ----------
+    xpos, xmat, xipos, cvel, subtree_com : arrays
+        MuJoCo's ``MjData`` fields of the same names (world frame = slope frame, z normal to
+        the snow surface, snow surface at z = 0). [m], [-], [m], [rad/s, m/s], [m]
+    body_rootid : array of int
+        ``MjModel.body_rootid``.
+    sub_int, sub_float, ski_start, params : arrays
+        Static layout and parameters (module docstring).
+
+    Returns
+    -------
+    xfrc : array (nbody, 6)
+        Force [N] and torque about each body's centre of mass [N m], only rows of bodies that
+        carry sub-segments (and the drag body) are non-zero.
+    out : array (K, N_OUT)
+        Per sub-segment diagnostics (module docstring).
+    """
+    body = sub_int[:, 0]
+    prev_body = sub_int[:, 1]
+    next_body = sub_int[:, 2]
+    s = sub_float[:, 0]
+    seg_len = sub_float[:, 1]
+    L = sub_float[:, 2]
+    hw = sub_float[:, 3]
+    dhw = sub_float[:, 4]
+    K = body.size
+    R = xmat[body].reshape(K, 3, 3)
+    ex, ey, ez = R[:, :, 0], R[:, :, 1], R[:, :, 2]
+    centre = xpos[body] + ex * s[:, None]
+
+    smooth = params[P_SMOOTH] > 0.5
+    a = s / seg_len
+    y = ey.copy()
+    z = ez.copy()
+    dy = np.zeros_like(ey)
+    if smooth:
+        Rn = xmat[np.maximum(next_body, 0)].reshape(K, 3, 3)
+        Rp = xmat[np.maximum(prev_body, 0)].reshape(K, 3, 3)
+        fwd = (a > 0) & (next_body >= 0)
+        back = (a < 0) & (prev_body >= 0)
+        wgt = np.abs(a)[:, None]
+        y = np.where(fwd[:, None], (1 - wgt) * ey + wgt * Rn[:, :, 1], y)
+        z = np.where(fwd[:, None], (1 - wgt) * ez + wgt * Rn[:, :, 2], z)
+        dy = np.where(fwd[:, None], (Rn[:, :, 1] - ey) / seg_len[:, None], dy)
+        y = np.where(back[:, None], (1 - wgt) * ey + wgt * Rp[:, :, 1], y)
+        z = np.where(back[:, None], (1 - wgt) * ez + wgt * Rp[:, :, 2], z)
+        dy = np.where(back[:, None], (ey - Rp[:, :, 1]) / seg_len[:, None], dy)
+        ny = np.linalg.norm(y, axis=1, keepdims=True)
+        y = y / ny
+        dy = dy / ny
+    depth_left = -(centre[:, 2] + hw * y[:, 2])
+    depth_right = -(centre[:, 2] - hw * y[:, 2])
+    cos_theta = np.sqrt(np.maximum(0.0, 1.0 - y[:, 2] ** 2))
+    area, eta_c = laws.penetrated_cross_section(depth_right, depth_left, hw, cos_theta)
+    depth = np.maximum(np.maximum(depth_left, depth_right), 0.0)
+
+    # frontal maximum of the edge penetration (seed 002 eq 2), per ski, tail -> tip ordering
+    frontal = np.zeros(K)
+    for i in range(ski_start.size - 1):
+        lo, hi = ski_start[i], ski_start[i + 1]
+        d = depth[lo:hi]
+        fm = np.maximum.accumulate(d[::-1])[::-1]          # max over j >= k
+        frontal[lo:hi - 1] = fm[1:]                         # max over j > k
+        frontal[hi - 1] = 0.0
+    factor = laws.unloading_factor(depth, frontal, params[P_F1], params[P_F2],
+                                   int(params[P_RULE]))
+
+    point = centre + eta_c[:, None] * y
+    root = body_rootid[body]
+    omega = cvel[body, 0:3]
+    vel = cvel[body, 3:6] + np.cross(omega, point - subtree_com[root])
+    rate = -vel[:, 2]
+    Fp = laws.penetration_force(area, L, params[P_HARDNESS], factor, rate, params[P_DAMPING])
+    Fp = np.where(area > 0, Fp, 0.0)
+
+    left_low = depth_left >= depth_right
+    sgn = np.where(left_low, 1.0, -1.0)[:, None]
+    tangent = ex + sgn * (dhw[:, None] * y + hw[:, None] * dy)
+    th = tangent.copy()
+    th[:, 2] = 0.0
+    th /= np.linalg.norm(th, axis=1, keepdims=True)
+    n_right = np.stack([th[:, 1], -th[:, 0], np.zeros(K)], axis=1)
+    v_lat = np.einsum("ij,ij->i", vel, n_right)
+    v_tan = np.einsum("ij,ij->i", vel, th)
+    ramp_right = laws.shear_ramp(v_lat, params[P_V_SHEAR])
+    ramp_left = laws.shear_ramp(-v_lat, params[P_V_SHEAR])
+    cap_right = laws.shear_force_magnitude(np.maximum(depth_left, 0.0), L, params[P_SHEAR])
+    cap_left = laws.shear_force_magnitude(np.maximum(depth_right, 0.0), L, params[P_SHEAR])
+    F_lat = -cap_right * ramp_right + cap_left * ramp_left     # along n_right
+    use = np.where(v_lat > 0, ramp_right, ramp_left)
+    use = np.where((cap_right + cap_left) > 0, use, 0.0)
+    speed = np.hypot(vel[:, 0], vel[:, 1])
+    mu = laws.friction_coefficient(speed, params[P_MU0], params[P_MU1])
+    F_fric = -mu * Fp * v_tan / np.sqrt(v_tan**2 + params[P_V_FRICTION] ** 2)
+
+    force = F_lat[:, None] * n_right + F_fric[:, None] * th
+    force[:, 2] += Fp
+    torque = np.cross(point - xipos[body], force)
+    nbody = xpos.shape[0]
+    xfrc = np.zeros((nbody, 6))
+    np.add.at(xfrc[:, 0:3], body, force)
+    np.add.at(xfrc[:, 3:6], body, torque)
+
+    drag_body = int(params[P_DRAG_BODY])
+    if drag_body >= 0:
+        r = xipos[drag_body] - subtree_com[body_rootid[drag_body]]
+        v = cvel[drag_body, 3:6] + np.cross(cvel[drag_body, 0:3], r)
+        xfrc[drag_body, 0:3] += laws.air_drag(v, params[P_DRAG_AREA], params[P_AIR_DENSITY])
+
+    out = np.zeros((K, N_OUT))
+    out[:, O_DEPTH] = depth
+    out[:, O_NORMAL] = Fp
+    out[:, O_LATERAL] = F_lat
+    out[:, O_SHEAR_USE] = use
+    out[:, O_UNLOAD] = factor
+    out[:, O_LAT_VEL] = v_lat
+    out[:, O_FRICTION] = F_fric
+    out[:, O_EDGE_ANGLE] = np.arcsin(np.clip(-y[:, 2], -1.0, 1.0))
+    return xfrc, out
+
+
+def _make_numba_kernel():
+    import numba
+
+    @numba.njit(cache=True, fastmath=False, boundscheck=False)
+    def kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+               ski_start, params, xfrc, out):
+        H = params[P_HARDNESS]
+        pstar = params[P_SHEAR]
+        mu0 = params[P_MU0]
+        mu1 = params[P_MU1]
+        f1 = params[P_F1]
+        f2 = params[P_F2]
+        rule = int(params[P_RULE])
+        v_shear = params[P_V_SHEAR]
+        v_fric = params[P_V_FRICTION]
+        c_damp = params[P_DAMPING]
+        smooth = params[P_SMOOTH] > 0.5
+        K = sub_int.shape[0]
+        # zero the rows this kernel owns
+        for k in range(K):
+            b = sub_int[k, 0]
+            for j in range(6):
+                xfrc[b, j] = 0.0
+        drag_body = int(params[P_DRAG_BODY])
+        if drag_body >= 0:
+            for j in range(6):
+                xfrc[drag_body, j] = 0.0
+        # ---- pass 1: geometry and penetration; keep what pass 2 needs in `out` + scratch
+        scratch = np.empty((K, 16))
+        for k in range(K):
+            b = sub_int[k, 0]
+            pb = sub_int[k, 1]
+            nb = sub_int[k, 2]
+            s = sub_float[k, 0]
+            seg_len = sub_float[k, 1]
+            hw = sub_float[k, 3]
+            exx = xmat[b, 0]
+            exy = xmat[b, 3]
+            exz = xmat[b, 6]
+            yx = xmat[b, 1]
+            yy = xmat[b, 4]
+            yz = xmat[b, 7]
+            dyx = 0.0
+            dyy = 0.0
+            dyz = 0.0
+            a = s / seg_len
+            if smooth:
+                other = -1
+                if a > 0 and nb >= 0:
+                    other = nb
+                elif a < 0 and pb >= 0:
+                    other = pb
+                if other >= 0:
+                    w = abs(a)
+                    oyx = xmat[other, 1]
+                    oyy = xmat[other, 4]
+                    oyz = xmat[other, 7]
+                    if other == nb:
+                        dyx = (oyx - yx) / seg_len
+                        dyy = (oyy - yy) / seg_len
+                        dyz = (oyz - yz) / seg_len
+                    else:
+                        dyx = (yx - oyx) / seg_len
+                        dyy = (yy - oyy) / seg_len
+                        dyz = (yz - oyz) / seg_len
+                    yx = (1 - w) * yx + w * oyx
+                    yy = (1 - w) * yy + w * oyy
+                    yz = (1 - w) * yz + w * oyz
+                    ny = np.sqrt(yx * yx + yy * yy + yz * yz)
+                    yx /= ny
+                    yy /= ny
+                    yz /= ny
+                    dyx /= ny
+                    dyy /= ny
+                    dyz /= ny
+            cx = xpos[b, 0] + exx * s
+            cy = xpos[b, 1] + exy * s
+            cz = xpos[b, 2] + exz * s
+            dL = -(cz + hw * yz)
+            dR = -(cz - hw * yz)
+            cos_t = np.sqrt(max(0.0, 1.0 - yz * yz))
+            # displaced cross-section (laws.penetrated_cross_section)
+            pR = max(dR, 0.0)
+            pL = max(dL, 0.0)
+            integral = 0.0
+            moment = 0.0
+            if dR >= 0 and dL >= 0:
+                integral = hw * (pR + pL)
+                moment = hw * hw * (pL - pR) / 3.0
+            elif dL > 0 and dR < 0:
+                lw = 2.0 * hw * pL / (dL - dR)
+                integral = 0.5 * pL * lw
+                moment = integral * (hw - lw / 3.0)
+            elif dR > 0 and dL < 0:
+                lr = 2.0 * hw * pR / (dR - dL)
+                integral = 0.5 * pR * lr
+                moment = integral * (-hw + lr / 3.0)
+            area = cos_t * integral
+            eta = moment / integral if integral > 0 else 0.0
+            depth = max(max(dL, dR), 0.0)
+            out[k, O_DEPTH] = depth
+            out[k, O_EDGE_ANGLE] = np.arcsin(min(1.0, max(-1.0, -yz)))
+            scratch[k, 0] = cx + eta * yx
+            scratch[k, 1] = cy + eta * yy
+            scratch[k, 2] = cz + eta * yz
+            scratch[k, 3] = area
+            scratch[k, 4] = dL
+            scratch[k, 5] = dR
+            sg = 1.0 if dL >= dR else -1.0
+            dhw = sub_float[k, 4]
+            scratch[k, 6] = exx + sg * (dhw * yx + hw * dyx)
+            scratch[k, 7] = exy + sg * (dhw * yy + hw * dyy)
+        # ---- pass 2: unloading (frontal max, tail -> tip order) and forces
+        for i in range(ski_start.shape[0] - 1):
+            lo = ski_start[i]
+            hi = ski_start[i + 1]
+            frontal = 0.0
+            for k in range(hi - 1, lo - 1, -1):
+                depth = out[k, O_DEPTH]
+                if rule == 0 or depth >= frontal:
+                    factor = 1.0
+                elif rule == 2:
+                    factor = 0.0
+                else:
+                    ratio = depth / frontal if frontal > 0 else 1.0
+                    factor = min(1.0, max(0.0, (ratio - f1) / (f2 - f1)))
+                if depth > frontal:
+                    frontal = depth
+                b = sub_int[k, 0]
+                L = sub_float[k, 2]
+                px = scratch[k, 0]
+                py = scratch[k, 1]
+                pz = scratch[k, 2]
+                area = scratch[k, 3]
+                dL = scratch[k, 4]
+                dR = scratch[k, 5]
+                root = body_rootid[b]
+                rx = px - subtree_com[root, 0]
+                ry = py - subtree_com[root, 1]
+                rz = pz - subtree_com[root, 2]
+                wx = cvel[b, 0]
+                wy = cvel[b, 1]
+                wz = cvel[b, 2]
+                vx = cvel[b, 3] + wy * rz - wz * ry
+                vy = cvel[b, 4] + wz * rx - wx * rz
+                vz = cvel[b, 5] + wx * ry - wy * rx
+                Fp = 0.0
+                if area > 0:
+                    Fp = H * L * area * factor * max(0.0, 1.0 + c_damp * (-vz))
+                tx = scratch[k, 6]
+                ty = scratch[k, 7]
+                tn = np.sqrt(tx * tx + ty * ty)
+                tx /= tn
+                ty /= tn
+                nx = ty
+                ny_ = -tx
+                v_lat = vx * nx + vy * ny_
+                v_tan = vx * tx + vy * ty
+                ramp_r = min(1.0, max(0.0, v_lat / v_shear))
+                ramp_l = min(1.0, max(0.0, -v_lat / v_shear))
+                cap_r = pstar * max(dL, 0.0) * L
+                cap_l = pstar * max(dR, 0.0) * L
+                F_lat = -cap_r * ramp_r + cap_l * ramp_l
+                use = 0.0
+                if cap_r + cap_l > 0:
+                    use = ramp_r if v_lat > 0 else ramp_l
+                speed = np.sqrt(vx * vx + vy * vy)
+                mu = mu0 + mu1 * speed
+                F_f = -mu * Fp * v_tan / np.sqrt(v_tan * v_tan + v_fric * v_fric)
+                fx = F_lat * nx + F_f * tx
+                fy = F_lat * ny_ + F_f * ty
+                fz = Fp
+                ax = px - xipos[b, 0]
+                ay = py - xipos[b, 1]
+                az = pz - xipos[b, 2]
+                xfrc[b, 0] += fx
+                xfrc[b, 1] += fy
+                xfrc[b, 2] += fz
+                xfrc[b, 3] += ay * fz - az * fy
+                xfrc[b, 4] += az * fx - ax * fz
+                xfrc[b, 5] += ax * fy - ay * fx
+                out[k, O_NORMAL] = Fp
+                out[k, O_LATERAL] = F_lat
+                out[k, O_SHEAR_USE] = use
+                out[k, O_UNLOAD] = factor
+                out[k, O_LAT_VEL] = v_lat
+                out[k, O_FRICTION] = F_f
+        if drag_body >= 0:
+            root = body_rootid[drag_body]
+            rx = xipos[drag_body, 0] - subtree_com[root, 0]
+            ry = xipos[drag_body, 1] - subtree_com[root, 1]
+            rz = xipos[drag_body, 2] - subtree_com[root, 2]
+            wx = cvel[drag_body, 0]
+            wy = cvel[drag_body, 1]
+            wz = cvel[drag_body, 2]
+            vx = cvel[drag_body, 3] + wy * rz - wz * ry
+            vy = cvel[drag_body, 4] + wz * rx - wx * rz
+            vz = cvel[drag_body, 5] + wx * ry - wy * rx
+            v = np.sqrt(vx * vx + vy * vy + vz * vz)
+            c = -0.5 * params[P_AIR_DENSITY] * params[P_DRAG_AREA] * v
+            xfrc[drag_body, 0] += c * vx
+            xfrc[drag_body, 1] += c * vy
+            xfrc[drag_body, 2] += c * vz
+
+    return kernel
+
+
+_NUMBA_KERNEL = None
+
+
+def contact_forces_numba(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+                         ski_start, params, xfrc, out):
+    """Snow contact forces, compiled: same law as :func:`contact_forces_reference`.
+
+    Writes the forces into ``xfrc`` (``MjData.xfrc_applied``, rows of the contact bodies are
+    overwritten) and the diagnostics into ``out`` (K, N_OUT), both in place.
+    """
+    global _NUMBA_KERNEL
+    if _NUMBA_KERNEL is None:
+        _NUMBA_KERNEL = _make_numba_kernel()
+    _NUMBA_KERNEL(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+                  ski_start, params, xfrc, out)
+
+
+def get_numba_kernel():
+    """The compiled kernel function itself (to call it without the Python wrapper)."""
+    global _NUMBA_KERNEL
+    if _NUMBA_KERNEL is None:
+        _NUMBA_KERNEL = _make_numba_kernel()
+    return _NUMBA_KERNEL
