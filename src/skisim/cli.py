@@ -1,0 +1,83 @@
+"""The ``skisim`` command line: thin subcommands, one module each in :mod:`skisim.commands`.
+
+Each ``skisim.commands.<name>`` module exposes ``register(subparsers)`` (returning its parser) and
+``run(args) -> int``. Exit status: 0 success; 2 bad input (``SpecError``/``ConfigError``, one line
+``error: ...`` on stderr, no traceback unless ``--debug``) or bad usage; 1 solver failure
+(``SolverError``) or another run-time failure reported by a command.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: The subcommand modules, in the order of ``skisim --help``.
+COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", "report")
+
+
+def _load_commands() -> list:
+    modules = []
+    for name in COMMAND_MODULES:
+        full = f"skisim.commands.{name}"
+        try:
+            modules.append(importlib.import_module(full))
+        except ModuleNotFoundError as exc:
+            if exc.name != full:  # a missing dependency inside the module is a real error
+                raise
+    return modules
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The top-level parser with every available subcommand."""
+    from skisim import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="skisim",
+        description="Mechanics of alpine skis on snow: ski construction, the static pressure "
+                    "under an edged ski, carved and skidded turns, parameter studies.")
+    parser.add_argument("--version", action="version", version=f"skisim {__version__}")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for module in _load_commands():
+        sub = module.register(subparsers)
+        sub.set_defaults(_run=module.run)
+    return parser
+
+
+def _is_solver_error(exc: BaseException) -> bool:
+    return any(cls.__name__ == "SolverError" for cls in type(exc).__mro__)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; returns the exit status (the console script exits with it)."""
+    from skisim.specs import SpecError
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        debug = debug or bool(getattr(args, "debug", False))
+        return int(args._run(args) or 0)
+    except SystemExit as exc:  # argparse: --help, --version, usage errors
+        code = exc.code
+        return code if isinstance(code, int) else (0 if code is None else 2)
+    except SpecError as exc:
+        if debug:
+            raise
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        if _is_solver_error(exc) and not debug:
+            print(f"error: solver failed: {exc}", file=sys.stderr)
+            return 1
+        raise
+
+
+if __name__ == "__main__":
+    sys.exit(main())

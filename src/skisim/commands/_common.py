@@ -1,0 +1,143 @@
+"""Shared pieces of the subcommands: options, config loading, JSON and table output.
+
+Every subcommand builds its parser with these helpers so the options read the same everywhere:
+
+- ``add_config_argument(parser)``: the positional CONFIG (a TOML file);
+- ``add_set_option(parser)``: repeatable ``--set dotted.key=value``;
+- ``add_json_option``, ``add_out_option``, ``add_debug_option`` (``add_common_options`` adds all);
+- ``config_from_args(args, command)``: the resolved config (:func:`skisim.io.config.load_config`);
+- ``emit_json(obj)``: exactly one JSON object on stdout, NaN -> null;
+- ``print_table(rows)``: an aligned two-column table.
+
+Errors: raise :class:`skisim.specs.SpecError` (bad input, exit 2) or let
+:class:`skisim.statics.SolverError` (any RuntimeError subclass with that name) propagate;
+:func:`skisim.cli.main` prints one line ``error: ...`` and sets the exit status.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+__all__ = [
+    "add_common_options",
+    "add_config_argument",
+    "add_debug_option",
+    "add_json_option",
+    "add_out_option",
+    "add_set_option",
+    "config_from_args",
+    "emit_json",
+    "format_value",
+    "out_dir",
+    "print_table",
+    "to_jsonable",
+]
+
+
+def add_config_argument(parser: argparse.ArgumentParser, *, optional: bool = False,
+                        help: str | None = None) -> None:
+    """The positional CONFIG argument (TOML file)."""
+    text = help or "configuration file (TOML); see README 'Config format'"
+    if optional:
+        parser.add_argument("config", nargs="?", default=None, metavar="CONFIG",
+                            help=text + " (default: the built-in defaults)")
+    else:
+        parser.add_argument("config", metavar="CONFIG", help=text)
+
+
+def add_set_option(parser: argparse.ArgumentParser) -> None:
+    """Repeatable ``--set dotted.key=value`` (value read as TOML, bare words as strings)."""
+    parser.add_argument("--set", dest="overrides", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help='override a config value, e.g. --set load.Fz="2.5 kN" '
+                             "--set snow.k=2e8 (repeatable)")
+
+
+def add_json_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", action="store_true",
+                        help="print the results as one JSON object on stdout")
+
+
+def add_out_option(parser: argparse.ArgumentParser, default: str | None = None,
+                   help: str | None = None) -> None:
+    parser.add_argument("--out", metavar="DIR", default=default,
+                        help=help or "directory for result files and figures"
+                        + (f" (default: {default})" if default else ""))
+
+
+def add_debug_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                        help="show the full traceback on errors")
+
+
+def add_common_options(parser: argparse.ArgumentParser, *, config: bool = True,
+                       json_output: bool = True, out: bool = True,
+                       out_default: str | None = None) -> None:
+    """CONFIG, --set, --json, --out and --debug."""
+    if config:
+        add_config_argument(parser)
+    add_set_option(parser)
+    if json_output:
+        add_json_option(parser)
+    if out:
+        add_out_option(parser, out_default)
+    add_debug_option(parser)
+
+
+def config_from_args(args: argparse.Namespace, command: str | None = None,
+                     default: Mapping | None = None) -> dict:
+    """The resolved config of ``args.config`` (or ``default`` when no file is given) with the
+    ``--set`` overrides applied."""
+    from skisim.io.config import load_config
+
+    source = getattr(args, "config", None)
+    if source is None:
+        source = dict(default or {})
+    return load_config(source, getattr(args, "overrides", ()) or (), command=command)
+
+
+def to_jsonable(obj):
+    """Plain JSON types (numpy -> Python, NaN -> None); see skisim.io.results.to_jsonable."""
+    from skisim.io.results import to_jsonable as convert
+
+    return convert(obj)
+
+
+def emit_json(obj, stream=None) -> None:
+    """Print exactly one JSON object (NaN -> null) on stdout."""
+    stream = stream or sys.stdout
+    stream.write(json.dumps(to_jsonable(obj), allow_nan=False) + "\n")
+    stream.flush()
+
+
+def format_value(value) -> str:
+    """A short human form of a summary value."""
+    if isinstance(value, float):
+        if value != value:
+            return "-"
+        return f"{value:.6g}"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(format_value(v) for v in value) + "]"
+    return str(value)
+
+
+def print_table(rows: Mapping | Iterable, title: str | None = None, stream=None) -> None:
+    """Print ``rows`` (a mapping or (key, value) pairs) as an aligned two-column table."""
+    stream = stream or sys.stdout
+    items = list(rows.items()) if isinstance(rows, Mapping) else list(rows)
+    if title:
+        stream.write(f"{title}\n")
+    width = max((len(str(k)) for k, _ in items), default=0)
+    for key, value in items:
+        stream.write(f"  {str(key):<{width}}  {format_value(value)}\n")
+
+
+def out_dir(path) -> Path:
+    """Create (if needed) and return the output directory."""
+    path = Path(path)
+    path.mkdir(parents=True, exist_ok=True)
+    return path
