@@ -1,0 +1,65 @@
+"""The one-sided linear snow foundation p = k d, integrated exactly across the ski's width."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def strip_integrals(a, b, half_width, k):
+    """Line load and torque of p = k max(0, a - b eta) over eta in [-w, w], with derivatives.
+
+    Parameters
+    ----------
+    a : array_like
+        Penetration of the base centre line (eta = 0), may be negative. [m]
+    b : array_like
+        Rate of decrease of the penetration across the width, sin(edge angle). [-]
+    half_width : array_like
+        Half-width w of the running surface. [m]
+    k : float
+        Foundation stiffness. [N/m^3]
+
+    Returns
+    -------
+    dict of arrays
+        ``F`` line load int p deta [N/m], ``T`` torque per length int p eta deta [N m/m],
+        ``dF_da``, ``dF_db``, ``dT_da``, ``dT_db`` their partial derivatives,
+        ``lo``, ``hi`` the contact interval [m] and ``width`` = max(hi - lo, 0) [m].
+
+    Notes
+    -----
+    With [lo, hi] the part of [-w, w] where a - b eta > 0,
+    F = k [a (hi - lo) - b (hi^2 - lo^2)/2], T = k [a (hi^2 - lo^2)/2 - b (hi^3 - lo^3)/3].
+    The moving limit (the zero of the penetration) adds nothing to the derivatives.
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    w = np.asarray(half_width, dtype=float)
+    a, b, w = np.broadcast_arrays(a, b, w)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zero = np.where(b != 0.0, a / np.where(b != 0.0, b, 1.0), 0.0)
+    hi = np.where(b > 0, np.minimum(w, zero), w)
+    lo = np.where(b < 0, np.maximum(-w, zero), -w)
+    flat_out = (b == 0) & (a <= 0)
+    empty = (hi <= lo) | flat_out
+    hi = np.where(empty, 0.0, hi)
+    lo = np.where(empty, 0.0, lo)
+    d1 = hi - lo
+    d2 = (hi * hi - lo * lo) / 2.0
+    d3 = (hi**3 - lo**3) / 3.0
+    return {
+        "F": k * (a * d1 - b * d2),
+        "T": k * (a * d2 - b * d3),
+        "dF_da": k * d1,
+        "dF_db": -k * d2,
+        "dT_da": k * d2,
+        "dT_db": -k * d3,
+        "lo": lo,
+        "hi": hi,
+        "width": d1,
+    }
+
+
+def penetration(a, b, eta):
+    """Penetration d = max(0, a - b eta) normal to the snow surface. [m]"""
+    return np.maximum(0.0, np.asarray(a) - np.asarray(b) * np.asarray(eta))

@@ -1,0 +1,187 @@
+"""Finite-element mesh of the free-free ski beam: Hermite cubics for bending, linear for torsion.
+
+Nodal unknowns, in this order at every node i: h_i (deflection towards the snow) [m], h'_i [-],
+theta_i (edge angle) [rad]. An element couples nodes i and i+1, i.e. the six global unknowns
+3i .. 3i+5, so the Jacobian is banded with 5 sub- and super-diagonals.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..specs import Ski
+
+DOF_PER_NODE = 3
+BAND = 5  # lower = upper bandwidth of the global matrices
+
+
+def hermite(s, le):
+    """Hermite cubic shape functions on an element of length ``le`` at local s in [0, 1].
+
+    Returns values, first and second derivatives with respect to xi, each (..., 4) for the
+    element unknowns (h_i, h'_i, h_{i+1}, h'_{i+1}).
+    """
+    s = np.asarray(s, dtype=float)
+    le = np.asarray(le, dtype=float)
+    s2, s3 = s * s, s * s * s
+    one = np.ones_like(s)
+    n = np.stack([1 - 3 * s2 + 2 * s3, le * (s - 2 * s2 + s3), 3 * s2 - 2 * s3, le * (-s2 + s3)],
+                 axis=-1)
+    dn = np.stack([(-6 * s + 6 * s2) / le, (1 - 4 * s + 3 * s2) * one,
+                   (6 * s - 6 * s2) / le, (-2 * s + 3 * s2) * one], axis=-1)
+    ddn = np.stack([(-6 + 12 * s) / le**2, (-4 + 6 * s) / le,
+                    (6 - 12 * s) / le**2, (-2 + 6 * s) / le], axis=-1)
+    return n, dn, ddn
+
+
+@dataclass(frozen=True, eq=False)
+class BeamMesh:
+    """A uniform mesh over the whole ski and everything precomputed at its quadrature points."""
+
+    ski: Ski
+    n_elements: int
+    n_points: int  # Gauss points per element for the snow terms
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        ne = int(self.n_elements)
+        nodes = np.linspace(0.0, self.ski.length, ne + 1)
+        le = np.diff(nodes)
+        g, gw = np.polynomial.legendre.leggauss(int(self.n_points))
+        s = (g + 1) / 2  # (nq,)
+        x = nodes[:-1, None] + le[:, None] * s[None, :]  # (ne, nq)
+        w = le[:, None] * gw[None, :] / 2  # quadrature weights (ne, nq)
+        n, dn, ddn = hermite(np.broadcast_to(s, x.shape), le[:, None])
+        nb6 = np.zeros((*x.shape, 6))
+        nb6[..., [0, 1, 3, 4]] = n
+        nt6 = np.zeros((*x.shape, 6))
+        nt6[..., 2] = 1 - s
+        nt6[..., 5] = s
+        set_(self, "nodes", nodes)
+        set_(self, "element_length", le)
+        set_(self, "x", x)
+        set_(self, "weight", w)
+        set_(self, "Nb", nb6)
+        set_(self, "Nt", nt6)
+        # material and geometry at the quadrature points
+        ski = self.ski
+        set_(self, "half_width", ski.interp("width", x) / 2)
+        set_(self, "camber", ski.interp("camber", x))
+        set_(self, "mass_per_length", ski.interp("mass_per_length", x))
+        # element connectivity: global unknowns of each element
+        first = DOF_PER_NODE * np.arange(ne)
+        dofs = first[:, None] + np.arange(6)[None, :]
+        set_(self, "dofs", dofs)
+        set_(self, "n_dofs", DOF_PER_NODE * (ne + 1))
+        # linear stiffness: bending with a 3-point rule per element on EI (tables interpolated
+        # linearly), torsion likewise on GJ; integrands are then integrated exactly for
+        # piecewise-linear data within an element to the rule's order.
+        gk, gkw = np.polynomial.legendre.leggauss(4)
+        sk = (gk + 1) / 2
+        xk = nodes[:-1, None] + le[:, None] * sk[None, :]
+        wk = le[:, None] * gkw[None, :] / 2
+        _, dnk, ddnk = hermite(np.broadcast_to(sk, xk.shape), le[:, None])
+        EI = ski.interp("EI", xk)
+        GJ = ski.interp("GJ", xk)
+        kb = np.einsum("eq,eqa,eqb->eab", wk * EI, ddnk, ddnk)
+        dt = np.stack([-1 / le, 1 / le], axis=-1)  # (ne, 2)
+        kt = np.einsum("eq,ea,eb->eab", wk * GJ, dt, dt)
+        ke = np.zeros((ne, 6, 6))
+        ib = np.array([0, 1, 3, 4])
+        ke[:, ib[:, None], ib[None, :]] = kb
+        it = np.array([2, 5])
+        ke[:, it[:, None], it[None, :]] = kt
+        set_(self, "element_stiffness", ke)
+        rows = np.broadcast_to(dofs[:, :, None], (ne, 6, 6))
+        cols = np.broadcast_to(dofs[:, None, :], (ne, 6, 6))
+        set_(self, "band_index", ((BAND + rows - cols) * self.n_dofs + cols).ravel())
+        set_(self, "stiffness_band", self.assemble_band(ke))
+
+    # ------------------------------------------------------------------ assembly helpers
+    def assemble_band(self, element_matrices) -> np.ndarray:
+        """Sum element matrices (ne, 6, 6) into LAPACK band storage (2*BAND+1, n_dofs)."""
+        size = (2 * BAND + 1) * self.n_dofs
+        flat = np.bincount(self.band_index, weights=np.ravel(element_matrices), minlength=size)
+        return flat.reshape(2 * BAND + 1, self.n_dofs)
+
+    def assemble_vector(self, element_vectors) -> np.ndarray:
+        """Sum element vectors (ne, 6) into a global vector (n_dofs,)."""
+        return np.bincount(self.dofs.ravel(), weights=np.ravel(element_vectors),
+                           minlength=self.n_dofs)
+
+    def band_matvec(self, band, u) -> np.ndarray:
+        """Product of a band-stored matrix with a vector."""
+        n = self.n_dofs
+        out = np.zeros(n)
+        for d in range(-BAND, BAND + 1):  # d = col - row
+            row = BAND - d
+            if d >= 0:
+                out[: n - d] += band[row, d:] * u[d:]
+            else:
+                out[-d:] += band[row, : n + d] * u[: n + d]
+        return out
+
+    def at_points(self, u) -> tuple[np.ndarray, np.ndarray]:
+        """Deflection h and edge angle theta at the quadrature points (ne, nq)."""
+        ue = u[self.dofs]
+        return np.einsum("eqj,ej->eq", self.Nb, ue), np.einsum("eqj,ej->eq", self.Nt, ue)
+
+    def shape_at(self, xi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Global vectors whose dot products with u give h, h' and theta at station ``xi``,
+        and the global dof indices they act on: (dofs, n_h, dn_h, n_theta)."""
+        ne = self.n_elements
+        le = self.element_length
+        e = int(np.clip(np.searchsorted(self.nodes, xi, side="right") - 1, 0, ne - 1))
+        s = (xi - self.nodes[e]) / le[e]
+        n, dn, _ = hermite(np.array([s]), np.array([le[e]]))
+        nh = np.zeros(6)
+        dnh = np.zeros(6)
+        nth = np.zeros(6)
+        nh[[0, 1, 3, 4]] = n[0]
+        dnh[[0, 1, 3, 4]] = dn[0]
+        nth[[2, 5]] = [1 - s, s]
+        return self.dofs[e], nh, dnh, nth
+
+    def evaluate(self, u, xi) -> dict:
+        """h, h' and theta at arbitrary stations ``xi`` (1-D array) from the nodal solution."""
+        xi = np.asarray(xi, dtype=float)
+        ne = self.n_elements
+        e = np.clip(np.searchsorted(self.nodes, xi, side="right") - 1, 0, ne - 1)
+        le = self.element_length[e]
+        s = (xi - self.nodes[e]) / le
+        n, dn, _ = hermite(s, le)
+        ue = u[self.dofs[e]]
+        hb = ue[:, [0, 1, 3, 4]]
+        return {
+            "h": np.einsum("xj,xj->x", n, hb),
+            "dh": np.einsum("xj,xj->x", dn, hb),
+            "theta": (1 - s) * ue[:, 2] + s * ue[:, 5],
+        }
+
+    def load_vectors(self, x_b: float, plate: float):
+        """Global vectors of a unit uniform normal force, a unit couple My and a unit torque Mx
+        spread over the plate [x_b - plate/2, x_b + plate/2] (point loads for plate = 0)."""
+        n = self.n_dofs
+        fz = np.zeros(n)
+        my = np.zeros(n)
+        mx = np.zeros(n)
+        if plate <= 0:
+            dofs, nh, dnh, nth = self.shape_at(x_b)
+            np.add.at(fz, dofs, nh)
+            np.add.at(my, dofs, dnh)
+            np.add.at(mx, dofs, nth)
+            return fz, my, mx
+        a, b = x_b - plate / 2, x_b + plate / 2
+        cuts = np.concatenate([[a], self.nodes[(self.nodes > a) & (self.nodes < b)], [b]])
+        g, gw = np.polynomial.legendre.leggauss(4)
+        for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
+            xs = lo + (hi - lo) * (g + 1) / 2
+            ws = (hi - lo) * gw / 2
+            for xq, wq in zip(xs, ws, strict=True):
+                dofs, nh, _, nth = self.shape_at(xq)
+                np.add.at(fz, dofs, wq * nh / plate)
+                np.add.at(my, dofs, wq * nh * 12.0 * (xq - x_b) / plate**3)
+                np.add.at(mx, dofs, wq * nth / plate)
+        return fz, my, mx

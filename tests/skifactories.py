@@ -1,0 +1,36 @@
+"""Analytic skis whose properties are known in closed form (shared by the tests)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from skisim.specs import Ski
+
+
+def uniform_ski(length=1.6, width=0.07, EI=300.0, GJ=200.0, mass=0.0, n=81, camber=None):
+    """A prismatic ski: constant width, stiffness and mass, no sidecut."""
+    xi = np.linspace(0.0, length, n)
+    return Ski(xi=xi, width=np.full(n, width), EI=np.full(n, EI), GJ=np.full(n, GJ),
+               mass_per_length=np.full(n, mass),
+               camber=None if camber is None else camber(xi),
+               tail_contact_xi=0.0, shovel_contact_xi=length, name="uniform")
+
+
+def sidecut_ski(length=1.65, radius=12.5, tail=0.02, shovel=1.495, waist_width=0.067,
+                EI_waist=420.0, GJ_waist=265.0, mass=1.17, camber_height=0.003, n=331):
+    """A carving ski with an exactly circular sidecut between the contact points, stiffness
+    peaking under the binding, a sine camber and parabolic tip/tail rise."""
+    xi = np.linspace(0.0, length, n)
+    mid = 0.5 * (tail + shovel)
+    circle = radius - np.sqrt(radius**2 - (np.clip(xi, tail, shovel) - mid) ** 2)
+    half = waist_width / 2 + circle
+    half = np.where(xi > shovel, half - 0.08 * (xi - shovel), half)
+    profile = np.exp(-(((xi - 0.78) / 0.45) ** 2))
+    EI = 40 + (EI_waist - 40) * profile
+    GJ = 30 + (GJ_waist - 30) * profile
+    rel = np.clip((xi - tail) / (shovel - tail), 0, 1)
+    camber = camber_height * np.sin(np.pi * rel)
+    camber += np.where(xi > shovel, 0.25 * (xi - shovel) ** 2 / (length - shovel), 0.0)
+    camber += np.where(xi < tail, 5.0 * (tail - xi) ** 2, 0.0)
+    return Ski(xi=xi, width=2 * half, EI=EI, GJ=GJ, mass_per_length=np.full(n, mass),
+               camber=camber, tail_contact_xi=tail, shovel_contact_xi=shovel, name="sidecut")
