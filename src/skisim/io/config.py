@@ -529,7 +529,7 @@ class SolverSection(ConfigSection):
 
 register_section("ski", SkiSection, fill_default=True)
 register_section("snow", SnowSection, fill_default=True)
-register_section("load", LoadSection, commands=("pressure",))
+register_section("load", LoadSection, commands=("pressure",), fill_default=True)
 register_section("solver", SolverSection)
 
 

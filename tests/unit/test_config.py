@@ -1,0 +1,247 @@
+"""Config loading, resolution, overrides and validation (skisim.io.config)."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from skisim.io import config as config_module
+from skisim.io.config import (
+    ConfigError,
+    ConfigSection,
+    Quantity,
+    apply_overrides,
+    load_config,
+    parse_override,
+    register_section,
+    valid_keys,
+)
+from skisim.specs import SpecError
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def table_ski(n=9, **changes):
+    xi = np.linspace(0.0, 1.6, n)
+    table = {
+        "xi": xi.tolist(),
+        "width": (0.07 + 0.04 * ((xi - 0.8) / 0.8) ** 2).tolist(),
+        "EI": [300.0] * n,
+        "GJ": [200.0] * n,
+        "mass_per_length": [1.2] * n,
+    }
+    table.update(changes)
+    return {"ski": {"table": table}}
+
+
+def test_seed000_example_resolves_to_si_with_presets_by_name():
+    cfg = load_config(EXAMPLES / "seed000_pressure.toml")
+    assert cfg["ski"]["preset"] == "xt165"
+    assert cfg["snow"]["preset"] == "hard"
+    load = cfg["load"]
+    assert load["Fz"] == 2000.0
+    assert load["My"] == 20.0
+    assert load["edge_angle"] == pytest.approx(math.radians(58), rel=1e-12)  # "58 deg" -> rad
+    assert "Mx" not in load
+    assert load["plate_length"] == 0.30  # default filled
+    assert cfg["ski"]["stiffness_scale"] == 1.0
+
+
+def test_resolved_config_is_json_and_idempotent():
+    cfg = load_config(EXAMPLES / "ski_table.toml")
+    text = json.dumps(cfg, allow_nan=False)
+    assert json.loads(text) == cfg
+    assert load_config(cfg) == cfg
+
+
+def test_source_dict_is_not_modified():
+    raw = {"load": {"Fz": "2 kN", "Mx": "55 N m"}}
+    before = json.dumps(raw)
+    load_config(raw, ["load.Fz=3 kN"])
+    assert json.dumps(raw) == before
+
+
+@pytest.mark.parametrize("text", ['load.Fz="2.5 kN"', "load.Fz=2.5 kN", "load.Fz=2500",
+                                  "load.Fz=2.5e3"])
+def test_set_syntax_accepts_quoted_bare_and_numbers(text):
+    cfg = load_config({"load": {"Mx": 50}}, [text])
+    assert cfg["load"]["Fz"] == 2500.0
+
+
+def test_parse_override_values():
+    assert parse_override("snow.k=2e8") == ("snow.k", 2e8)
+    assert parse_override("ski.preset=xt165") == ("ski.preset", "xt165")
+    assert parse_override("ski.table.EI=[1, 2, 3]") == ("ski.table.EI", [1, 2, 3])
+    assert parse_override("snow.k = 1e8") == ("snow.k", 1e8)
+    with pytest.raises(ConfigError, match="dotted.key=value"):
+        parse_override("snow.k")
+
+
+def test_override_of_mx_drops_edge_angle_and_vice_versa():
+    cfg = load_config(EXAMPLES / "seed000_pressure.toml")
+    with_mx = apply_overrides(cfg, {"load.Mx": "55 N m"})
+    assert with_mx["load"]["Mx"] == 55.0 and "edge_angle" not in with_mx["load"]
+    back = apply_overrides(with_mx, {"load.edge_angle_deg": 40})
+    assert back["load"]["edge_angle"] == pytest.approx(math.radians(40), rel=1e-12)
+    assert "Mx" not in back["load"]
+    assert "edge_angle" in cfg["load"]  # the input is not modified
+
+
+def test_apply_overrides_unknown_key_lists_valid_ones():
+    cfg = load_config(EXAMPLES / "seed000_pressure.toml")
+    with pytest.raises(ConfigError) as info:
+        apply_overrides(cfg, {"load.Fx": 1.0})
+    message = str(info.value)
+    assert message.startswith("load.Fx = 1.0: unknown key; valid keys:")
+    assert "load.Fz" in message and "load.edge_angle" in message
+    with pytest.raises(ConfigError, match="unknown section"):
+        apply_overrides(cfg, {"snowy.k": 1.0})
+
+
+def test_valid_keys_cover_every_section():
+    keys = valid_keys(load_config(EXAMPLES / "seed000_pressure.toml"))
+    for key in ("load.Fz", "load.Mx", "load.My", "load.edge_angle", "load.binding_xi",
+                "load.plate_length", "snow.k", "snow.preset", "snow.hardness",
+                "snow.shear_strength", "snow.mu0", "snow.mu1", "ski.preset", "ski.table.EI",
+                "ski.stiffness_scale", "ski.EI_scale", "ski.GJ_scale", "solver.n_elements"):
+        assert key in keys
+
+
+def test_every_valid_key_is_accepted_by_apply_overrides():
+    cfg = load_config(EXAMPLES / "seed000_pressure.toml")
+    for key in valid_keys(cfg):
+        try:
+            apply_overrides(cfg, {key: 1.0})
+        except ConfigError as exc:  # a bad value is fine; an "unknown key" is not
+            assert "unknown key" not in exc.reason, key
+
+
+def test_degree_alias_and_conflict():
+    cfg = load_config({"load": {"edge_angle_deg": 58}})
+    assert cfg["load"]["edge_angle"] == pytest.approx(math.radians(58), rel=1e-12)
+    with pytest.raises(ConfigError, match="not both"):
+        load_config({"load": {"edge_angle_deg": 58, "edge_angle": 1.0}})
+
+
+def test_snow_explicit_keys_kept_beside_preset():
+    cfg = load_config({"snow": {"preset": "hard", "k": "0.015 N/mm^3"}})
+    assert cfg["snow"] == {"preset": "hard", "k": 1.5e7}
+    assert load_config({"snow": {"k": 2e8}})["snow"]["preset"] == "hard"  # documented default
+
+
+def test_defaults_when_sections_are_missing():
+    cfg = load_config({})
+    assert cfg["ski"]["preset"] == "xt165" and cfg["snow"]["preset"] == "hard"
+    assert "load" not in cfg
+    with pytest.raises(ConfigError, match="exactly one of load.Mx and load.edge_angle"):
+        load_config({}, command="pressure")
+
+
+def test_table_ski_converts_unit_strings_element_wise():
+    cfg = load_config(table_ski(width=["7 cm"] * 9))
+    assert cfg["ski"]["table"]["width"] == [0.07] * 9
+
+
+# ----------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize(
+    ("raw", "field", "words"),
+    [
+        ({"snow": {"kk": 1}}, "snow.kk", "unknown key; valid keys: snow.preset, snow.k"),
+        ({"load": {"Fz": "2 m", "Mx": 1}}, "load.Fz", "wrong unit"),
+        ({"snow": {"k": -1e8}}, "snow.k", "must be positive"),
+        ({"snow": {"k": 0}}, "snow.k", "must be positive"),
+        ({"load": {"Fz": float("nan"), "Mx": 1}}, "load.Fz", "NaN"),
+        ({"load": {"edge_angle": "90 deg"}}, "load.edge_angle", "[0, 90) deg"),
+        ({"load": {"edge_angle": "-1 deg"}}, "load.edge_angle", "[0, 90) deg"),
+        ({"load": {"edge_angle": 58}}, "load.edge_angle", "plain number is radians"),
+        ({"load": {"Mx": 1, "edge_angle": 0.5}}, "load.Mx", "exactly one"),
+        ({"load": {"Mx": 1, "plate_length": "-1 cm"}}, "load.plate_length", "negative"),
+        ({"ski": {"preset": "xt165", "stiffness_scale": 0}}, "ski.stiffness_scale", "positive"),
+        ({"ski": {"preset": "xt165", "layers": []}}, "ski.layers", "unknown key"),
+        ({"skii": {}}, "skii", "unknown section"),
+        ({"title": 3}, "title", "must be a string"),
+        (table_ski(xi=[0, 0.2, 0.1, 0.4, 0.5, 0.6, 0.7, 0.8, 1.6]), "ski.table.xi",
+         "strictly increasing"),
+        (table_ski(xi=[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.6]), "ski.table.xi",
+         "must start at 0"),
+        (table_ski(width=[0.07] * 8 + [0.0]), "ski.table.width", "must be positive"),
+        (table_ski(EI=[300.0] * 8 + [-1.0]), "ski.table.EI", "must be positive"),
+        (table_ski(GJ=[200.0] * 8), "ski.table.GJ", "same length as xi"),
+        (table_ski(EI=[300.0] * 8 + [float("nan")]), "ski.table.EI", "NaN"),
+        (table_ski(mass_per_length=[-1.0] * 9), "ski.table.mass_per_length", "negative"),
+        (table_ski(EI=["300 N"] * 9), "ski.table.EI", "wrong unit"),
+        (table_ski(foo=1), "ski.table.foo", "unknown key; valid keys: ski.table.xi"),
+    ],
+)
+def test_bad_input_names_field_value_and_reason(raw, field, words):
+    with pytest.raises(ConfigError) as info:
+        load_config(raw)
+    err = info.value
+    assert isinstance(err, SpecError)  # the CLI turns SpecError into exit status 2
+    assert err.field == field
+    assert str(err).startswith(f"{field} = ")
+    assert words in str(err)
+
+
+def test_zero_mass_is_allowed():
+    cfg = load_config(table_ski(mass_per_length=[0.0] * 9))
+    assert cfg["ski"]["table"]["mass_per_length"] == [0.0] * 9
+
+
+def test_file_errors(tmp_path):
+    with pytest.raises(ConfigError, match="file not found"):
+        load_config(tmp_path / "missing.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[load\nFz = 1\n")
+    with pytest.raises(ConfigError, match="not valid TOML"):
+        load_config(bad)
+
+
+def test_registered_section_is_validated_and_filled_per_command():
+    class TrialSection(ConfigSection):
+        inclination: Quantity("angle", lower=0.0, upper=math.pi / 2, upper_open=True) = 0.25
+        mass: Quantity("mass", positive=True) = 75.0
+
+    register_section("trial", TrialSection, commands=("trialcmd",), fill_default=True)
+    try:
+        assert "trial" not in load_config({})
+        assert load_config({}, command="trialcmd")["trial"] == {"inclination": 0.25,
+                                                               "mass": 75.0}
+        cfg = load_config({"trial": {"inclination_deg": 15, "mass": "80 kg"}})
+        assert cfg["trial"]["inclination"] == pytest.approx(math.radians(15), rel=1e-12)
+        assert cfg["trial"]["mass"] == 80.0
+        assert "trial.inclination" in valid_keys(cfg)
+        with pytest.raises(ConfigError, match="trial.mass = '80 m': wrong unit"):
+            load_config({"trial": {"mass": "80 m"}})
+    finally:
+        config_module.SECTIONS.pop("trial")
+
+
+def test_api_builds_table_ski_with_scales():
+    from skisim import api
+
+    cfg = load_config(table_ski(), ["ski.stiffness_scale=2", "ski.GJ_scale=0.5"])
+    ski = api.build_ski(cfg)
+    np.testing.assert_allclose(ski.EI, 600.0)  # 300 x 2
+    np.testing.assert_allclose(ski.GJ, 200.0)  # 200 x 2 x 0.5
+    assert api.build_ski(cfg) is ski  # cached per resolved section (studies reuse the mesh)
+
+
+def test_api_build_load():
+    from skisim import api
+
+    cfg = load_config(EXAMPLES / "seed000_pressure.toml")
+    load = api.build_load(cfg)
+    assert load.Fz == 2000.0 and load.Mx is None
+    assert load.edge_angle == pytest.approx(math.radians(58), rel=1e-12)
+    with pytest.raises(ConfigError, match="missing section"):
+        api.build_load(load_config({}))
+
+
+def test_api_unknown_command_lists_valid_ones():
+    from skisim import api
+
+    with pytest.raises(SpecError, match="unknown command; valid: pressure"):
+        api.run("nosuch", {})
