@@ -1,0 +1,263 @@
+"""Physics wrapper: a compiled MuJoCo model plus the snow kernel, with domain-named accessors.
+
+One step is ``mj_step1`` -> one kernel call (reads ``xpos``, ``xmat``, ``xipos``, ``cvel``,
+``subtree_com``; writes ``xfrc_applied``) -> ``mj_step2`` (DESIGN.md section 5).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from ..snow import laws
+from ..specs import Snow
+from ..specs.dynamics import ContactSettings
+from . import kernel as kn
+from .model import ModelLayout
+
+__all__ = ["DivergenceError", "SkiPhysics"]
+
+_RULES = {"none": laws.UNLOADING_NONE, "seed002": laws.UNLOADING_SEED002,
+          "seed001": laws.UNLOADING_SEED001}
+
+
+class DivergenceError(RuntimeError):
+    """The simulation blew up: names the time, the body and the offending value."""
+
+    def __init__(self, time, body, quantity, value):
+        self.time, self.body, self.quantity, self.value = time, body, quantity, value
+        super().__init__(f"simulation diverged at t = {time:.4f} s: body '{body}' has "
+                         f"{quantity} = {value!r}; try a smaller solver.timestep")
+
+
+class SkiPhysics:
+    """A compiled model of segmented skis on snow.
+
+    Parameters
+    ----------
+    spec : mujoco.MjSpec
+        The model spec (from :mod:`skisim.dynamics.model`).
+    layout : ModelLayout
+        What the builder recorded (chains, frame body).
+    snow : skisim.specs.Snow or None
+        Snow properties; None = no snow (the kernel is not called).
+    contact : ContactSettings
+        Contact-law choices.
+    drag_area : float
+        C_d A of the frame body. [m^2]
+    kernel : str
+        "numba" or "numpy".
+    max_speed : float
+        Divergence threshold on any body's linear speed. [m/s]
+    """
+
+    def __init__(self, spec, layout: ModelLayout, snow: Snow | None,
+                 contact: ContactSettings | None = None, drag_area: float = 0.0,
+                 kernel: str = "numba", max_speed: float = 100.0):
+        self.spec = spec
+        self.layout = layout
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.snow = snow
+        self.contact = contact or ContactSettings()
+        self.max_speed = max_speed
+        m = self.model
+        name2id = lambda kind, n: mujoco.mj_name2id(m, kind, n)  # noqa: E731
+        rows_i, rows_f, start = [], [], [0]
+        self.chain_body_ids = []
+        for chain in layout.chains:
+            ids = [name2id(mujoco.mjtObj.mjOBJ_BODY, n) for n in chain.body_names]
+            self.chain_body_ids.append(np.array(ids))
+            for seg, s, seg_len, L, hw, dhw, xi in chain.sub_rows:
+                prev_b = ids[seg - 1] if seg > 0 else -1
+                next_b = ids[seg + 1] if seg < len(ids) - 1 else -1
+                rows_i.append((ids[seg], prev_b, next_b))
+                rows_f.append((s, seg_len, L, hw, dhw, xi))
+            start.append(len(rows_i))
+        self.sub_int = np.ascontiguousarray(rows_i, dtype=np.int64)
+        self.sub_float = np.ascontiguousarray(rows_f, dtype=float)
+        self.ski_start = np.asarray(start, dtype=np.int64)
+        self.n_ski = len(layout.chains)
+        self.n_sub_per_ski = int(start[1] - start[0]) if self.n_ski else 0
+        self.xi = self.sub_float[: self.n_sub_per_ski, 5].copy()
+        self.sub_length = self.sub_float[: self.n_sub_per_ski, 2].copy()
+        self.frame_id = (name2id(mujoco.mjtObj.mjOBJ_BODY, layout.frame_body)
+                         if layout.frame_body else -1)
+        self.body_rootid = np.ascontiguousarray(m.body_rootid)
+        self.out = np.zeros((self.sub_int.shape[0], kn.N_OUT))
+        self.params = np.zeros(kn.N_PARAMS)
+        self.set_snow(snow, drag_area)
+        self.kernel_name = kernel
+        self._kernel = kn.get_numba_kernel() if kernel == "numba" else None
+        # joint addresses of the hinges
+        self.bend_qadr, self.bend_ref = [], []
+        for chain in layout.chains:
+            adr = [m.jnt_qposadr[name2id(mujoco.mjtObj.mjOBJ_JOINT, n)]
+                   for n in chain.bend_joint_names]
+            self.bend_qadr.append(np.array(adr, dtype=int))
+            self.bend_ref.append(np.array(chain.bend_springref))
+        self.reset_shape()
+
+    # ------------------------------------------------------------------ set-up
+    def set_snow(self, snow: Snow | None, drag_area: float | None = None,
+                 normal_damping: float | None = None):
+        """(Re)load the snow and contact parameters into the kernel's parameter vector."""
+        self.snow = snow
+        p = self.params
+        c = self.contact
+        if snow is not None:
+            p[kn.P_HARDNESS] = snow.hardness
+            p[kn.P_SHEAR] = snow.shear_strength
+            p[kn.P_MU0] = snow.mu0
+            p[kn.P_MU1] = snow.mu1
+            p[kn.P_F1] = snow.unloading_f1
+            p[kn.P_F2] = snow.unloading_f2
+        p[kn.P_RULE] = _RULES[c.unloading]
+        p[kn.P_V_SHEAR] = c.shear_regularisation_velocity
+        p[kn.P_V_FRICTION] = c.friction_regularisation_velocity
+        p[kn.P_DAMPING] = c.normal_damping if normal_damping is None else normal_damping
+        p[kn.P_SMOOTH] = 1.0 if c.running_surface == "smooth" else 0.0
+        if drag_area is not None:
+            p[kn.P_DRAG_AREA] = drag_area
+            p[kn.P_DRAG_BODY] = self.frame_id if (drag_area > 0 and self.frame_id >= 0) else -1
+        p[kn.P_AIR_DENSITY] = c.air_density
+
+    def reset_shape(self):
+        """Put every bending hinge at its spring reference (the unloaded shape), at rest."""
+        d = self.data
+        for adr, ref in zip(self.bend_qadr, self.bend_ref, strict=True):
+            d.qpos[adr] = ref
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(self.model, d)
+
+    # ------------------------------------------------------------------ stepping
+    def apply_contact(self):
+        """Compute the snow forces for the current (step1) state into ``xfrc_applied``."""
+        d = self.data
+        if self.snow is None:
+            return
+        if self._kernel is not None:
+            self._kernel(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid,
+                         self.sub_int, self.sub_float, self.ski_start, self.params,
+                         d.xfrc_applied, self.out)
+        else:
+            xfrc, out = kn.contact_forces_reference(
+                d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid, self.sub_int,
+                self.sub_float, self.ski_start, self.params)
+            rows = np.unique(np.r_[self.sub_int[:, 0], [self.frame_id] if
+                                   self.params[kn.P_DRAG_BODY] >= 0 else []]).astype(int)
+            d.xfrc_applied[rows] = xfrc[rows]
+            self.out[:] = out
+
+    def step(self, n: int = 1):
+        """Advance ``n`` time steps (step1 -> kernel -> step2)."""
+        m, d = self.model, self.data
+        step1, step2 = mujoco.mj_step1, mujoco.mj_step2
+        if self._kernel is not None and self.snow is not None:
+            k = self._kernel
+            args = (self.body_rootid, self.sub_int, self.sub_float, self.ski_start, self.params)
+            for _ in range(n):
+                step1(m, d)
+                k(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, *args, d.xfrc_applied,
+                  self.out)
+                step2(m, d)
+        else:
+            for _ in range(n):
+                step1(m, d)
+                self.apply_contact()
+                step2(m, d)
+
+    def check_divergence(self):
+        """Raise :class:`DivergenceError` if the state is not finite or a body is too fast."""
+        d, m = self.data, self.model
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+            bad = np.where(~np.isfinite(d.xpos).all(axis=1))[0]
+            body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(bad[0])) if bad.size \
+                else "?"
+            raise DivergenceError(d.time, body, "a non-finite state", float("nan"))
+        speeds = np.linalg.norm(d.cvel[:, 3:6], axis=1)
+        i = int(np.argmax(speeds))
+        if speeds[i] > self.max_speed:
+            raise DivergenceError(d.time, mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, i),
+                                  "speed [m/s]", float(speeds[i]))
+        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
+                  mujoco.mjtWarning.mjWARN_BADQVEL):
+            if d.warning[int(w)].number > 0:
+                raise DivergenceError(d.time, "?", f"MuJoCo warning {w.name}",
+                                      d.warning[int(w)].lastinfo)
+
+    # ------------------------------------------------------------------ accessors
+    @property
+    def time(self) -> float:
+        """Simulated time. [s]"""
+        return float(self.data.time)
+
+    def penetration(self) -> np.ndarray:
+        """Edge penetration per sub-segment, shape (n_ski, n_sub). [m]"""
+        return self.out[:, kn.O_DEPTH].reshape(self.n_ski, -1)
+
+    def normal_force(self) -> np.ndarray:
+        """Penetration force per sub-segment, normal to the snow, (n_ski, n_sub). [N]"""
+        return self.out[:, kn.O_NORMAL].reshape(self.n_ski, -1)
+
+    def lateral_force(self) -> np.ndarray:
+        """Shear force per sub-segment along the ski's rightward in-plane normal, (n_ski, n_sub).
+        [N]"""
+        return self.out[:, kn.O_LATERAL].reshape(self.n_ski, -1)
+
+    def shear_utilisation(self) -> np.ndarray:
+        """Shear force / shear limit p* e L per sub-segment (1 = at the limit). [-]"""
+        return self.out[:, kn.O_SHEAR_USE].reshape(self.n_ski, -1)
+
+    def local_edge_angle(self) -> np.ndarray:
+        """Local edge angle of the running surface per sub-segment, (n_ski, n_sub). [rad]"""
+        return self.out[:, kn.O_EDGE_ANGLE].reshape(self.n_ski, -1)
+
+    def edge_angle(self) -> np.ndarray:
+        """Edge angle of each ski at its binding segment (positive = left edge down). [rad]"""
+        d = self.data
+        out = []
+        for chain, ids in zip(self.layout.chains, self.chain_body_ids, strict=True):
+            y_z = d.xmat[ids[chain.binding_segment], 7]
+            out.append(math.asin(max(-1.0, min(1.0, -y_z))))
+        return np.array(out)
+
+    def centre_of_mass(self) -> np.ndarray:
+        """Mass centre of the whole system (frame and skis). [m]"""
+        return self.data.subtree_com[0].copy()
+
+    def frame_velocity(self) -> np.ndarray:
+        """Linear velocity of the frame body's mass centre. [m/s]"""
+        d = self.data
+        b = self.frame_id
+        r = d.xipos[b] - d.subtree_com[self.body_rootid[b]]
+        return d.cvel[b, 3:6] + np.cross(d.cvel[b, 0:3], r)
+
+    def speed(self) -> float:
+        """Speed of the frame body. [m/s]"""
+        return float(np.linalg.norm(self.frame_velocity()))
+
+    def heading(self) -> float:
+        """Angle of the frame's x axis (the skis' long axis) from the fall line, in the snow
+        plane, positive towards +y. [rad]"""
+        xm = self.data.xmat[self.frame_id]
+        return math.atan2(xm[3], xm[0])
+
+    def frame_up(self) -> np.ndarray:
+        """The frame's z axis in the world (slope) frame (tipping indicator). [-]"""
+        xm = self.data.xmat[self.frame_id]
+        return np.array([xm[2], xm[5], xm[8]])
+
+    def total_normal_force(self) -> float:
+        """Sum of the penetration forces of all sub-segments. [N]"""
+        return float(self.out[:, kn.O_NORMAL].sum())
+
+    def total_mass(self) -> float:
+        """Mass of everything that moves. [kg]"""
+        return float(self.model.body_subtreemass[0])
+
+    def to_xml(self) -> str:
+        """The model as MJCF text (open it in MuJoCo's viewer)."""
+        return self.spec.to_xml()
