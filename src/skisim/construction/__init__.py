@@ -1,1 +1,60 @@
-"""skisim.construction."""
+"""Ski construction: plan form, profiles, layered sections (EI, GJ, mass), whole-ski inertia.
+
+Pure functions on numpy/scipy. The main entry points:
+
+- :func:`construction_from_dict` - validate the construction form of the ``[ski]`` config
+  section into a :class:`~skisim.specs.construction.Construction`;
+- :func:`build_ski` - Construction -> :class:`~skisim.specs.Ski` tables;
+- :func:`ski_summary` - plain-number summary of any Ski;
+- :func:`ski_inertia` - mass, centre of gravity and inertia tensor of any Ski.
+
+Equations and data sources: docs/theory/construction.md.
+"""
+
+from .build import DEFAULT_STATIONS, build_ski, section_tables, ski_summary, stations
+from .inertia import ski_inertia
+from .planform import (
+    contact_length,
+    half_width,
+    sidecut_circle,
+    sidecut_depth,
+    sidecut_radius,
+    sidecut_sagitta,
+    width,
+)
+from .profiles import camber_height, core_thickness
+from .schema import construction_from_dict
+from .section import SectionGrid, central_column_levels, section_grid, section_properties
+from .torsion import (
+    layered_rectangle_gj,
+    prandtl_fd_gj,
+    saint_venant_rectangle_gj,
+    thin_strip_gj,
+)
+
+__all__ = [
+    "DEFAULT_STATIONS",
+    "SectionGrid",
+    "build_ski",
+    "camber_height",
+    "central_column_levels",
+    "construction_from_dict",
+    "contact_length",
+    "core_thickness",
+    "half_width",
+    "layered_rectangle_gj",
+    "prandtl_fd_gj",
+    "saint_venant_rectangle_gj",
+    "section_grid",
+    "section_properties",
+    "section_tables",
+    "sidecut_circle",
+    "sidecut_depth",
+    "sidecut_radius",
+    "sidecut_sagitta",
+    "ski_inertia",
+    "ski_summary",
+    "stations",
+    "thin_strip_gj",
+    "width",
+]

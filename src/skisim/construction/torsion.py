@@ -1,0 +1,288 @@
+"""Saint-Venant torsion of layered ski sections: Prandtl stress function, series and 2-D FD.
+
+The Prandtl stress function Phi(eta, zeta) of a section twisted at unit rate solves
+
+    div((1 / G) grad Phi) = -2   in the section,      Phi = 0 on its outer boundary,
+
+with Phi and (1 / G) dPhi/dn continuous across material interfaces (traction and warping
+compatibility). The shear stresses are tau_x_eta = dPhi/dzeta, tau_x_zeta = -dPhi/deta and the
+torsional stiffness is GJ = 2 int Phi dA (Timoshenko & Goodier, Theory of Elasticity, ch. 10;
+Lekhnitskii, Torsion of Anisotropic and Non-homogeneous Beams, for the layered case).
+
+Two solutions are implemented:
+
+* :func:`layered_rectangle_gj` - the series of a rectangle of full-width horizontal layers:
+  a sine series across the width, exact (exponentials) in each layer across the thickness,
+  plus the exact asymptotic tail of the series.
+* :func:`prandtl_fd_gj` - a cell-centred finite-volume solve of the same equation on a
+  rectangular grid aligned with the material boundaries (edges, sidewalls), with
+  scipy.sparse.
+
+The thin-strip formula GJ = 4 w int G (zeta - zeta_G)^2 dzeta (:func:`thin_strip_gj`) is the
+infinite-width limit of the series; it ignores the edge zones where the shear flow turns and
+overestimates the stiffness of soft-core sandwiches by tens of percent. It is provided for
+comparison only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.special import zeta as hurwitz_zeta
+
+DEFAULT_SERIES_TERMS = 64
+
+
+def saint_venant_rectangle_gj(G, width, thickness, n_terms: int = 200) -> np.ndarray:
+    """Torsional stiffness of a homogeneous rectangle (Saint-Venant).
+
+    Parameters
+    ----------
+    G : array_like
+        Shear modulus. [Pa]
+    width, thickness : array_like
+        Side lengths of the rectangle (either may be the longer). [m]
+    n_terms : int
+        Number of odd terms of the series for beta.
+
+    Returns
+    -------
+    ndarray
+        GJ = beta(a / c) G a c^3 with a >= c the long and short sides. [N m^2]
+
+    Notes
+    -----
+    beta = (1/3) [1 - (192 / pi^5) (c / a) sum_{n odd} tanh(n pi a / (2 c)) / n^5]
+    (Timoshenko & Goodier, Theory of Elasticity, 3rd ed., sec. 109).
+    """
+    a = np.maximum(width, thickness)
+    c = np.minimum(width, thickness)
+    n = 2.0 * np.arange(n_terms) + 1.0
+    ratio = np.asarray(a / c, dtype=float)[..., None]
+    series = np.sum(np.tanh(n * np.pi * ratio / 2.0) / n**5, axis=-1)
+    beta = (1.0 - 192.0 / np.pi**5 / ratio[..., 0] * series) / 3.0
+    return beta * G * a * c**3
+
+
+def thin_strip_gj(width, thickness, G) -> np.ndarray:
+    """Thin-strip estimate GJ = 4 w int G (zeta - zeta_G)^2 dzeta (comparison only).
+
+    Parameters
+    ----------
+    width : array_like (n,)
+        Width of the section. [m]
+    thickness, G : array_like (n, k)
+        Layer thicknesses [m] and shear moduli [Pa], bottom to top.
+
+    Returns
+    -------
+    ndarray (n,)
+        [N m^2]
+
+    Notes
+    -----
+    zeta_G is the G-weighted centroid; this is 2 w int Phi_0 dzeta for the one-dimensional
+    stress function of an infinitely wide layered strip, and it overestimates GJ because the
+    stress function must vanish at the sides too.
+    """
+    t = np.atleast_2d(thickness)
+    g = np.atleast_2d(G)
+    z1 = np.cumsum(t, axis=1)
+    z0 = z1 - t
+    zg = np.sum(g * 0.5 * (z1**2 - z0**2), axis=1) / np.sum(g * t, axis=1)
+    second = np.sum(g * ((z1 - zg[:, None]) ** 3 - (z0 - zg[:, None]) ** 3) / 3.0, axis=1)
+    return 4.0 * np.asarray(width, dtype=float) * second
+
+
+def _odd_power_tail(power: float, n_terms: int) -> float:
+    """sum over odd m >= 2 n_terms + 1 of m^-power (Hurwitz zeta)."""
+    return float(2.0**-power * hurwitz_zeta(power, n_terms + 0.5))
+
+
+def layered_rectangle_gj(width, thickness, G, n_terms: int = DEFAULT_SERIES_TERMS,
+                         tail_correction: bool = True) -> np.ndarray:
+    """Torsional stiffness of a rectangle of full-width horizontal layers (series solution).
+
+    Parameters
+    ----------
+    width : array_like (n,)
+        Width b of the section. [m]
+    thickness : array_like (n, k)
+        Thickness of each layer, bottom to top (zero allowed). [m]
+    G : array_like (n, k)
+        Shear modulus of each layer. [Pa]
+    n_terms : int
+        Number of odd sine terms m = 1, 3, ..., 2 n_terms - 1 solved exactly.
+    tail_correction : bool
+        Add the asymptotic sum of the omitted terms (see Notes).
+
+    Returns
+    -------
+    ndarray (n,)
+        GJ = 2 int Phi dA. [N m^2]
+
+    Notes
+    -----
+    With y in [0, b] across and alpha_m = m pi / b, Phi = sum_{m odd} phi_m(z) sin(alpha_m y),
+    the source expanded as 1 = sum (4 / (m pi)) sin(alpha_m y). In layer k (local coordinate
+    s in [0, t_k]) the ODE phi'' - alpha^2 phi = -8 G_k / (m pi) is solved exactly:
+
+        phi_m = c G_k + A_k exp(-alpha s) + B_k exp(-alpha (t_k - s)),  c = 8 / (m pi alpha^2),
+
+    (decaying exponentials: no overflow for large alpha t). phi_m = 0 at the base and the top;
+    phi_m and phi_m' / G continuous at each interface; a banded 2k x 2k system per term, solved
+    for all stations and terms at once. Then
+
+        GJ = sum_m (4 b / (m pi)) sum_k [c G_k t_k + (A_k + B_k)(1 - exp(-alpha t_k)) / alpha].
+
+    Tail: for alpha t_k >> 1 each term tends to 32 b^3 S1 / (m pi)^4 - 32 b^4 S2 / (m pi)^5 with
+    S1 = sum G_k t_k and S2 = G_bottom + G_top + sum_interfaces (G_k - G_k+1)^2 / (G_k + G_k+1)
+    (boundary layers at the faces and interfaces); the omitted terms are summed with the Hurwitz
+    zeta function. The one-layer case reduces to Saint-Venant's rectangle.
+    """
+    b = np.atleast_1d(np.asarray(width, dtype=float))
+    t = np.atleast_2d(np.asarray(thickness, dtype=float))
+    g_abs = np.atleast_2d(np.asarray(G, dtype=float))
+    n_st, n_lay = t.shape
+    g_ref = np.max(g_abs, axis=1, keepdims=True)
+    g = g_abs / g_ref                                    # O(1) entries in the system
+    m = 2.0 * np.arange(n_terms) + 1.0
+    out = np.empty(n_st)
+    size = 2 * n_lay
+    chunk = max(1, int(2.0e6 // (n_terms * size * size)))
+    for start in range(0, n_st, chunk):
+        sl = slice(start, min(start + chunk, n_st))
+        nb = sl.stop - sl.start
+        alpha = m[None, :] * np.pi / b[sl, None]                       # (nb, N)
+        decay = np.exp(-alpha[:, :, None] * t[sl, None, :])            # (nb, N, K)
+        gk = np.broadcast_to(g[sl, None, :], (nb, n_terms, n_lay))
+        mat = np.zeros((nb, n_terms, size, size))
+        rhs = np.zeros((nb, n_terms, size))
+        # base: phi(0) = 0
+        mat[:, :, 0, 0] = 1.0
+        mat[:, :, 0, 1] = decay[:, :, 0]
+        rhs[:, :, 0] = -gk[:, :, 0]
+        for k in range(n_lay - 1):
+            r = 2 * k + 1
+            a0, b0, a1, b1 = 2 * k, 2 * k + 1, 2 * k + 2, 2 * k + 3
+            mat[:, :, r, a0] = decay[:, :, k]
+            mat[:, :, r, b0] = 1.0
+            mat[:, :, r, a1] = -1.0
+            mat[:, :, r, b1] = -decay[:, :, k + 1]
+            rhs[:, :, r] = gk[:, :, k + 1] - gk[:, :, k]
+            mat[:, :, r + 1, a0] = -decay[:, :, k] / gk[:, :, k]
+            mat[:, :, r + 1, b0] = 1.0 / gk[:, :, k]
+            mat[:, :, r + 1, a1] = 1.0 / gk[:, :, k + 1]
+            mat[:, :, r + 1, b1] = -decay[:, :, k + 1] / gk[:, :, k + 1]
+        mat[:, :, -1, -2] = decay[:, :, -1]
+        mat[:, :, -1, -1] = 1.0
+        rhs[:, :, -1] = -gk[:, :, -1]
+        coef = np.linalg.solve(mat, rhs[..., None])[..., 0]
+        a_k, b_k = coef[..., 0::2], coef[..., 1::2]
+        layer_int = gk * t[sl, None, :] + (a_k + b_k) * (1.0 - decay) / alpha[:, :, None]
+        c = 8.0 / (m[None, :] * np.pi * alpha**2)
+        terms = 4.0 * b[sl, None] / (m[None, :] * np.pi) * c * np.sum(layer_int, axis=2)
+        out[sl] = g_ref[sl, 0] * np.sum(terms, axis=1)
+    if tail_correction:
+        s1 = np.sum(g_abs * t, axis=1)
+        s2 = _boundary_layer_sum(t, g_abs)
+        out += (32.0 * b**3 * s1 / np.pi**4 * _odd_power_tail(4.0, n_terms)
+                - 32.0 * b**4 * s2 / np.pi**5 * _odd_power_tail(5.0, n_terms))
+    return out
+
+
+def _boundary_layer_sum(thickness: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """S2 = G_bottom + G_top + sum over interfaces (dG)^2 / (G_k + G_k+1), zero-thickness
+    levels skipped. [Pa]"""
+    out = np.empty(thickness.shape[0])
+    for i, (t_row, g_row) in enumerate(zip(thickness, G, strict=True)):
+        g_nz = g_row[t_row > 0]
+        out[i] = g_nz[0] + g_nz[-1] + np.sum(np.diff(g_nz) ** 2 / (g_nz[1:] + g_nz[:-1]))
+    return out
+
+
+def _refine(edges: np.ndarray, cell_size: float) -> tuple[np.ndarray, np.ndarray]:
+    """Split each interval of ``edges`` into equal parts no longer than ``cell_size``.
+
+    Returns the fine edges and, for each fine cell, the index of its coarse interval."""
+    lengths = np.diff(edges)
+    parts = np.maximum(1, np.ceil(lengths / cell_size - 1e-9)).astype(int)
+    fine = [edges[:1]]
+    owner = []
+    for i, (x0, n_i) in enumerate(zip(edges[:-1], parts, strict=True)):
+        fine.append(x0 + lengths[i] * np.arange(1, n_i + 1) / n_i)
+        owner.append(np.full(n_i, i))
+    return np.concatenate(fine), np.concatenate(owner)
+
+
+def prandtl_fd_gj(eta_edges, zeta_edges, G, cell_size: float,
+                  return_field: bool = False):
+    """Torsional stiffness of a symmetric section by a 2-D finite-volume Prandtl solve.
+
+    Parameters
+    ----------
+    eta_edges : array_like (ny + 1,)
+        Material boundaries across the right half, from 0 (centre line) to the edge. [m]
+    zeta_edges : array_like (nz + 1,)
+        Material boundaries from the base (0) up to the top. [m]
+    G : array_like (ny, nz)
+        Shear modulus of each coarse rectangle. [Pa]
+    cell_size : float
+        Largest grid spacing; every coarse rectangle is split into equal cells no larger. [m]
+    return_field : bool
+        Also return (eta_centres, zeta_centres, Phi).
+
+    Returns
+    -------
+    float
+        GJ = 2 int Phi dA over the whole (both halves) section. [N m^2]
+
+    Notes
+    -----
+    Cell-centred finite volumes for div(k grad Phi) = -2 with k = 1 / G: the flux between two
+    cells is T (Phi_j - Phi_i) with T = face / (d_i / (2 k_i) + d_j / (2 k_j)) (harmonic
+    averaging: exact flux continuity at the material faces, which lie on cell faces);
+    Phi = 0 at the outer faces at half a cell from the centre; zero flux on the centre line
+    (symmetry). Second order in the cell size. The SPD system is solved by sparse LU.
+    """
+    eta_edges = np.asarray(eta_edges, dtype=float)
+    zeta_edges = np.asarray(zeta_edges, dtype=float)
+    G = np.asarray(G, dtype=float)
+    keep_y = np.diff(eta_edges) > 0
+    keep_z = np.diff(zeta_edges) > 0
+    eta_edges = np.concatenate([eta_edges[:1], eta_edges[1:][keep_y]])
+    zeta_edges = np.concatenate([zeta_edges[:1], zeta_edges[1:][keep_z]])
+    G = G[np.ix_(keep_y, keep_z)]
+    ye, iy = _refine(eta_edges, cell_size)
+    ze, iz = _refine(zeta_edges, cell_size)
+    k = 1.0 / G[np.ix_(iy, iz)]                     # (ny, nz) conductivity 1/G
+    dy = np.diff(ye)[:, None]
+    dz = np.diff(ze)[None, :]
+    ny, nz = k.shape
+    idx = np.arange(ny * nz).reshape(ny, nz)
+    res_y = dy / (2.0 * k)                           # half-cell resistances
+    res_z = dz / (2.0 * k)
+    t_y = (dz / (res_y[1:, :] + res_y[:-1, :]))      # faces between rows i, i+1
+    t_z = (dy / (res_z[:, 1:] + res_z[:, :-1]))      # faces between columns j, j+1
+    diag = np.zeros((ny, nz))
+    diag[1:, :] += t_y
+    diag[:-1, :] += t_y
+    diag[:, 1:] += t_z
+    diag[:, :-1] += t_z
+    diag[-1, :] += (dz / res_y[-1:, :])[0]           # Phi = 0 at the edge face
+    diag[:, 0] += (dy / res_z[:, :1])[:, 0]          # Phi = 0 at the base
+    diag[:, -1] += (dy / res_z[:, -1:])[:, 0]        # Phi = 0 at the top
+    rows = np.concatenate([idx.ravel(), idx[1:, :].ravel(), idx[:-1, :].ravel(),
+                           idx[:, 1:].ravel(), idx[:, :-1].ravel()])
+    cols = np.concatenate([idx.ravel(), idx[:-1, :].ravel(), idx[1:, :].ravel(),
+                           idx[:, :-1].ravel(), idx[:, 1:].ravel()])
+    vals = np.concatenate([diag.ravel(), -t_y.ravel(), -t_y.ravel(), -t_z.ravel(),
+                           -t_z.ravel()])
+    matrix = sp.csc_matrix((vals, (rows, cols)), shape=(ny * nz, ny * nz))
+    area = (dy * dz)
+    phi = spla.spsolve(matrix, (2.0 * area).ravel()).reshape(ny, nz)
+    gj = float(2.0 * 2.0 * np.sum(phi * area))        # two halves
+    if return_field:
+        return gj, 0.5 * (ye[1:] + ye[:-1]), 0.5 * (ze[1:] + ze[:-1]), phi
+    return gj
