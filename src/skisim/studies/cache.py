@@ -8,9 +8,11 @@ A case is identified by :func:`case_key`, the SHA-256 of its command, its fully 
 
 The digest covers the payload text exactly, so a truncated file (invalid JSON) and a file whose
 bytes were changed (digest mismatch) are both detected; :func:`read_record` then returns ``None``
-and the runner recomputes the case. Files are written to a temporary name in the same directory,
-flushed to disk, and moved into place with :func:`os.replace`, which is atomic on POSIX and
-Windows: a reader sees either the old file, no file, or the complete new file.
+and the runner recomputes the case. Files are written to a temporary name in the same directory and
+moved into place with :func:`os.replace`, which is atomic on POSIX and Windows: a reader sees
+either no file or the complete file. There is deliberately no ``fsync``: it cost about 3 ms per
+record on this machine (half a statics solve), and what it protects against — a power loss
+leaving a renamed but unwritten file — is caught by the checksum and recomputed.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
+import uuid
 from pathlib import Path
 
 RECORD_FIELDS = ("key", "status", "metrics", "error", "elapsed_s", "skisim_version")
@@ -44,12 +46,10 @@ def atomic_write_text(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` atomically (temporary file in the same directory + os.replace)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:12]}.tmp")
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+        with open(tmp, "x", encoding="utf-8") as handle:  # "x": never reuse a file; umask applies
             handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
         os.replace(tmp, path)
     except BaseException:
         try:

@@ -1,0 +1,238 @@
+"""Figures of study results (sensitivity of each metric to each swept key) and of single runs.
+
+Plot functions compute no physics: they read the study Dataset (see
+:mod:`skisim.studies.results`) and draw it. matplotlib is imported inside the functions with the
+Agg backend, so importing this module is cheap and needs no display.
+
+- :func:`plot_study` picks the figures from the study's grid: one grid dimension -> line plots
+  of every metric against the swept key; two -> a heat map per metric plus line plots (one line
+  per value of the second key); samples or more dimensions -> scatter plots of every metric
+  against every swept key.
+- :func:`plot_run_overview` draws the variables of a single run's Dataset (pressure.nc,
+  turn.nc): lines for 1-D variables, a colour map for 2-D ones.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+RESERVED = ("case_status", "case_error", "case_wall_time_s", "case_key")
+MAX_PANELS = 12
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def numeric_metrics(ds, metrics=None) -> list[str]:
+    """Numeric metrics of a study Dataset worth drawing.
+
+    With ``metrics=None``: every numeric metric with a finite value that is not the same in every
+    case (relative spread above 1e-12). With a list: those of its names that are numeric metrics.
+    """
+    names = []
+    for name, var in ds.data_vars.items():
+        if name in RESERVED or var.dims != ("case",) or var.dtype.kind not in "fiu":
+            continue
+        if metrics is not None and name not in metrics:
+            continue
+        values = var.values.astype(float)
+        finite = values[np.isfinite(values)]
+        if finite.size == 0:
+            continue
+        spread = finite.max() - finite.min()
+        if metrics is None and spread <= 1e-12 * max(abs(finite).max(), 1e-300):
+            continue  # the same in every case: nothing to see in a sensitivity plot
+        names.append(name)
+    return names
+
+
+def _label(ds, name: str) -> str:
+    units = ds[name].attrs.get("units", "")
+    return f"{name} [{units}]" if units and units != "1" else name
+
+
+def _grid(ds) -> tuple[list[list[str]], list[int], list[str]]:
+    keys = json.loads(ds.attrs.get("dimension_keys", "[]"))
+    shape = json.loads(ds.attrs.get("grid_shape", "[]"))
+    kinds = json.loads(ds.attrs.get("dimension_kinds", "[]"))
+    return keys, shape, kinds
+
+
+def _panels(plt, n: int, width: float = 4.0, height: float = 3.0):
+    cols = min(3, n)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:n])
+
+
+def _chunks(names: list[str]) -> list[list[str]]:
+    return [names[i:i + MAX_PANELS] for i in range(0, len(names), MAX_PANELS)]
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    _pyplot().close(fig)
+    return path
+
+
+def plot_lines(ds, key: str, metrics: list[str], path: Path, group_key: str | None = None
+               ) -> Path:
+    """Line plots of each metric against swept ``key`` (one line per ``group_key`` value)."""
+    plt = _pyplot()
+    fig, axes = _panels(plt, len(metrics))
+    x = ds[key].values
+    groups = [(None, np.ones(x.shape, dtype=bool))]
+    if group_key is not None:
+        values = ds[group_key].values
+        groups = [(v, values == v) for v in dict.fromkeys(values.tolist())]
+    for ax, name in zip(axes, metrics, strict=True):
+        y = ds[name].values.astype(float)
+        for value, mask in groups:
+            order = np.argsort(x[mask], kind="stable")
+            label = None if value is None else f"{group_key} = {value:.4g}" if isinstance(
+                value, float) else f"{group_key} = {value}"
+            ax.plot(x[mask][order], y[mask][order], marker="o", label=label)
+        ax.set_xlabel(_label(ds, key))
+        ax.set_ylabel(_label(ds, name))
+        ax.grid(True, alpha=0.3)
+        if group_key is not None and len(groups) <= 8:
+            ax.legend(fontsize="x-small")
+    fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: sensitivity to {key}")
+    return _save(fig, path)
+
+
+def plot_heatmaps(ds, keys: tuple[str, str], shape: tuple[int, int], metrics: list[str],
+                  path: Path) -> Path:
+    """Heat maps of each metric over a two-dimensional grid (rows: ``keys[0]``)."""
+    plt = _pyplot()
+    fig, axes = _panels(plt, len(metrics), width=4.6, height=3.6)
+    y_values = ds[keys[0]].values.reshape(shape)[:, 0]
+    x_values = ds[keys[1]].values.reshape(shape)[0, :]
+    for ax, name in zip(axes, metrics, strict=True):
+        z = ds[name].values.astype(float).reshape(shape)
+        image = ax.imshow(np.ma.masked_invalid(z), origin="lower", aspect="auto",
+                          cmap="viridis", interpolation="nearest")
+        ax.set_xticks(range(shape[1]), [_tick(v) for v in x_values], rotation=45,
+                      fontsize="x-small")
+        ax.set_yticks(range(shape[0]), [_tick(v) for v in y_values], fontsize="x-small")
+        ax.set_xlabel(_label(ds, keys[1]))
+        ax.set_ylabel(_label(ds, keys[0]))
+        ax.set_title(_label(ds, name), fontsize="small")
+        fig.colorbar(image, ax=ax)
+        if z.size <= 36:
+            for (row, col), value in np.ndenumerate(z):
+                ax.text(col, row, _tick(value), ha="center", va="center", fontsize="x-small",
+                        color="white")
+    fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: {keys[0]} x {keys[1]}")
+    return _save(fig, path)
+
+
+def plot_scatter(ds, key: str, metrics: list[str], path: Path) -> Path:
+    """Every case's metric against swept ``key`` (for samples and grids of more than 2-D)."""
+    plt = _pyplot()
+    fig, axes = _panels(plt, len(metrics))
+    x = ds[key].values
+    for ax, name in zip(axes, metrics, strict=True):
+        ax.plot(x, ds[name].values.astype(float), "o", alpha=0.6, markersize=4)
+        ax.set_xlabel(_label(ds, key))
+        ax.set_ylabel(_label(ds, name))
+        ax.grid(True, alpha=0.3)
+    fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: {key} (all cases)")
+    return _save(fig, path)
+
+
+def _tick(value) -> str:
+    return f"{value:.3g}" if isinstance(value, float | np.floating) else str(value)
+
+
+def _safe(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
+
+
+def plot_study(ds, out_dir: str | Path, metrics: list[str] | None = None) -> list[Path]:
+    """Write the sensitivity figures of a study Dataset into ``out_dir``; returns the paths.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A study Dataset (``study.nc``).
+    out_dir : str or Path
+        Directory for the PNG files (created).
+    metrics : list of str, optional
+        Metrics to draw (default: every numeric metric with a finite value).
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    names = numeric_metrics(ds, metrics)
+    if not names:
+        return []
+    keys, shape, kinds = _grid(ds)
+    numeric = [[k for k in dim if ds[k].dtype.kind in "fiu"] for dim in keys]
+    paths: list[Path] = []
+    grid_like = kinds and "sample" not in kinds
+    for part, chunk in enumerate(_chunks(names)):
+        suffix = f"_{part + 1}" if len(names) > MAX_PANELS else ""
+        if grid_like and len(keys) == 1:
+            for key in numeric[0]:
+                paths.append(plot_lines(ds, key, chunk, out / f"lines_{_safe(key)}{suffix}.png"))
+        elif grid_like and len(keys) == 2 and numeric[0] and numeric[1]:
+            pair = (numeric[0][0], numeric[1][0])
+            paths.append(plot_heatmaps(ds, pair, (shape[0], shape[1]), chunk,
+                                       out / f"heatmap_{_safe(pair[0])}_{_safe(pair[1])}"
+                                             f"{suffix}.png"))
+            paths.append(plot_lines(ds, pair[1], chunk,
+                                    out / f"lines_{_safe(pair[1])}{suffix}.png",
+                                    group_key=pair[0]))
+        else:
+            for key in (k for dim in numeric for k in dim):
+                paths.append(plot_scatter(ds, key, chunk,
+                                          out / f"scatter_{_safe(key)}{suffix}.png"))
+    return paths
+
+
+def plot_run_overview(ds, path: str | Path, max_panels: int = 9) -> Path | None:
+    """A generic figure of a single run's Dataset: 1-D variables as lines, 2-D as colour maps.
+
+    Returns None when the Dataset has no numeric variable to draw.
+    """
+    plt = _pyplot()
+    names = [n for n, v in ds.data_vars.items()
+             if v.ndim in (1, 2) and v.dtype.kind in "fiu" and v.size > 1][:max_panels]
+    if not names:
+        return None
+    fig, axes = _panels(plt, len(names))
+    for ax, name in zip(axes, names, strict=True):
+        var = ds[name]
+        units = var.attrs.get("units", "")
+        title = var.attrs.get("long_name", name) + (f" [{units}]" if units else "")
+        if var.ndim == 1:
+            dim = var.dims[0]
+            x = ds[dim].values if dim in ds.coords else np.arange(var.size)
+            ax.plot(x, var.values)
+            ax.set_xlabel(f"{dim} [{ds[dim].attrs.get('units', '')}]" if dim in ds.coords
+                          else dim)
+        else:
+            d0, d1 = var.dims
+            x = ds[d0].values if d0 in ds.coords else np.arange(var.shape[0])
+            y = ds[d1].values if d1 in ds.coords else np.arange(var.shape[1])
+            mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(var.values.T.astype(float)),
+                                 shading="auto", cmap="viridis")
+            fig.colorbar(mesh, ax=ax)
+            ax.set_xlabel(d0)
+            ax.set_ylabel(d1)
+        ax.set_title(title, fontsize="small")
+        ax.grid(True, alpha=0.3)
+    return _save(fig, Path(path))
