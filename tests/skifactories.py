@@ -34,3 +34,23 @@ def sidecut_ski(length=1.65, radius=12.5, tail=0.02, shovel=1.495, waist_width=0
     camber += np.where(xi < tail, 5.0 * (tail - xi) ** 2, 0.0)
     return Ski(xi=xi, width=2 * half, EI=EI, GJ=GJ, mass_per_length=np.full(n, mass),
                camber=camber, tail_contact_xi=tail, shovel_contact_xi=shovel, name="sidecut")
+
+
+def hetenyi_exact(P, L, EI, kl, x):
+    """Free-free beam on a Winkler foundation under a central point load, exact solution
+    on the half x in [0, L/2] by symmetry (4 constants from y'(0)=0, EI y'''(0+) = P/2 with y
+    towards the foundation positive, y''(L/2) = y'''(L/2) = 0)."""
+    lam = (kl / (4 * EI)) ** 0.25
+
+    def basis(x, d):
+        # d-th derivative of [e^{lx} cos lx, e^{lx} sin lx, e^{-lx} cos lx, e^{-lx} sin lx]
+        z1 = complex(lam, lam)
+        z2 = complex(-lam, lam)
+        f1 = z1**d * np.exp(z1 * x)
+        f2 = z2**d * np.exp(z2 * x)
+        return np.array([f1.real, f1.imag, f2.real, f2.imag])
+
+    A = np.array([basis(0.0, 1), basis(0.0, 3), basis(L / 2, 2), basis(L / 2, 3)])
+    rhs = np.array([0.0, P / (2 * EI), 0.0, 0.0])
+    c = np.linalg.solve(A, rhs)
+    return np.array([basis(xx, 0) @ c for xx in x]), lam

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from skifactories import sidecut_ski, uniform_ski
+from skifactories import hetenyi_exact, sidecut_ski, uniform_ski
 
 from skisim.specs import Snow, StaticLoad
 from skisim.statics import PressureSolver, solve_pressure, strip_integrals
@@ -37,7 +37,7 @@ def test_rigid_ski_gives_linear_pressure():
     """A (nearly) rigid, massless prismatic ski fully in contact:
     p = F/A + My x / I_y - Mx eta / I_x."""
     L, width = 1.6, 0.07
-    ski = uniform_ski(length=L, width=width, EI=1e10, GJ=1e10)
+    ski = uniform_ski(length=L, width=width, EI=1e9, GJ=1e9)
     Fz, My, Mx = 1500.0, 30.0, 4.0
     load = StaticLoad(Fz=Fz, My=My, Mx=Mx, binding_xi=L / 2, plate_length=0.3)
     # a coarse mesh keeps the round-off of K u (K ~ EI / le^3) small
@@ -49,30 +49,10 @@ def test_rigid_ski_gives_linear_pressure():
                 - Mx * eta[None, :] / (L * 2 * w**3 / 3))
     assert np.all(expected > 0), "the closed form needs full contact"
     p = ds.pressure.values
-    # EI = 1e10 on k = 1e6 leaves a bending deflection Fz L^3 / (48 EI) ~ 1e-8 m against a
-    # penetration of ~1.3e-2 m (1e-6 relative); round-off of K u with K ~ EI / le^3 is of the
-    # same order: 2e-5
+    # EI = 1e9 on k = 1e6 leaves a relative bending 2 w k L^4 / (48 EI) ~ 1e-5 of the
+    # penetration (~1.3e-2 m); a stiffer ski loses as much to round-off in K u (K ~ EI / le^3):
+    # 2e-5
     assert np.nanmax(np.abs(p - expected)) < 2e-5 * expected.max()
-
-
-def _hetenyi_exact(P, L, EI, kl, x):
-    """Free-free beam on a Winkler foundation under a central point load, exact solution
-    on the half x in [0, L/2] by symmetry (4 constants from y'(0)=0, EI y'''(0+) = P/2 with y
-    towards the foundation positive, y''(L/2) = y'''(L/2) = 0)."""
-    lam = (kl / (4 * EI)) ** 0.25
-
-    def basis(x, d):
-        # d-th derivative of [e^{lx} cos lx, e^{lx} sin lx, e^{-lx} cos lx, e^{-lx} sin lx]
-        z1 = complex(lam, lam)
-        z2 = complex(-lam, lam)
-        f1 = z1**d * np.exp(z1 * x)
-        f2 = z2**d * np.exp(z2 * x)
-        return np.array([f1.real, f1.imag, f2.real, f2.imag])
-
-    A = np.array([basis(0.0, 1), basis(0.0, 3), basis(L / 2, 2), basis(L / 2, 3)])
-    rhs = np.array([0.0, P / (2 * EI), 0.0, 0.0])
-    c = np.linalg.solve(A, rhs)
-    return np.array([basis(xx, 0) @ c for xx in x]), lam
 
 
 def test_hetenyi_free_free_beam_on_winkler_foundation():
@@ -83,7 +63,7 @@ def test_hetenyi_free_free_beam_on_winkler_foundation():
     load = StaticLoad(Fz=P, My=0.0, edge_angle=0.0, binding_xi=L / 2, plate_length=0.0)
     ds = solve_pressure(ski, Snow(k=k), load, PressureSolver(n_elements=80))
     x = np.abs(ds.xi.values - L / 2)
-    exact, lam = _hetenyi_exact(P, L, EI, kl, x)
+    exact, lam = hetenyi_exact(P, L, EI, kl, x)
     # Hetenyi (1946), free finite beam, load at the middle: centre deflection
     lL = lam * L
     centre = P * lam / (2 * kl) * (np.cosh(lL) + np.cos(lL) + 2) / (np.sinh(lL) + np.sin(lL))

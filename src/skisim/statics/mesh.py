@@ -164,24 +164,32 @@ class BeamMesh:
         """Global vectors of a unit uniform normal force, a unit couple My and a unit torque Mx
         spread over the plate [x_b - plate/2, x_b + plate/2] (point loads for plate = 0)."""
         n = self.n_dofs
-        fz = np.zeros(n)
-        my = np.zeros(n)
-        mx = np.zeros(n)
         if plate <= 0:
-            dofs, nh, dnh, nth = self.shape_at(x_b)
-            np.add.at(fz, dofs, nh)
-            np.add.at(my, dofs, dnh)
-            np.add.at(mx, dofs, nth)
-            return fz, my, mx
-        a, b = x_b - plate / 2, x_b + plate / 2
-        cuts = np.concatenate([[a], self.nodes[(self.nodes > a) & (self.nodes < b)], [b]])
-        g, gw = np.polynomial.legendre.leggauss(4)
-        for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
-            xs = lo + (hi - lo) * (g + 1) / 2
-            ws = (hi - lo) * gw / 2
-            for xq, wq in zip(xs, ws, strict=True):
-                dofs, nh, _, nth = self.shape_at(xq)
-                np.add.at(fz, dofs, wq * nh / plate)
-                np.add.at(my, dofs, wq * nh * 12.0 * (xq - x_b) / plate**3)
-                np.add.at(mx, dofs, wq * nth / plate)
+            xs, ws = np.array([x_b]), np.array([1.0])
+            force_density, couple_density, torque_density = np.ones(1), np.zeros(1), np.ones(1)
+        else:
+            a, b = x_b - plate / 2, x_b + plate / 2
+            cuts = np.concatenate([[a], self.nodes[(self.nodes > a) & (self.nodes < b)], [b]])
+            g, gw = np.polynomial.legendre.leggauss(4)
+            lo, hi = cuts[:-1, None], cuts[1:, None]
+            xs = (lo + (hi - lo) * (g + 1) / 2).ravel()
+            ws = ((hi - lo) * gw / 2).ravel()
+            force_density = np.full(xs.size, 1.0 / plate)
+            couple_density = 12.0 * (xs - x_b) / plate**3
+            torque_density = force_density
+        ne = self.n_elements
+        e = np.clip(np.searchsorted(self.nodes, xs, side="right") - 1, 0, ne - 1)
+        le = self.element_length[e]
+        sl = (xs - self.nodes[e]) / le
+        nh, dnh, _ = hermite(sl, le)
+        rows = self.dofs[e]
+        fz, my, mx = np.zeros(n), np.zeros(n), np.zeros(n)
+        bend = rows[:, [0, 1, 3, 4]]
+        np.add.at(fz, bend, (ws * force_density)[:, None] * nh)
+        if plate <= 0:
+            np.add.at(my, bend, dnh)  # a point couple does work on the slope
+        else:
+            np.add.at(my, bend, (ws * couple_density)[:, None] * nh)
+        tors = rows[:, [2, 5]]
+        np.add.at(mx, tors, (ws * torque_density)[:, None] * np.column_stack([1 - sl, sl]))
         return fz, my, mx

@@ -47,8 +47,8 @@ class PressureSolver:
         Output stations per element along the ski.
     """
 
-    n_elements: int = 100
-    n_contact_points: int = 6
+    n_elements: int = 60
+    n_contact_points: int = 4
     tolerance: float = 1e-10
     max_iterations: int = 60
     n_eta: int = 61
@@ -143,18 +143,17 @@ class _Problem:
 
 
 def _edge_depth_solve(q: float, w: float, theta: float, k: float) -> float:
-    """Uniform edge penetration that carries the line load q on a strip of half-width w."""
+    """Uniform edge penetration e that carries the line load q on a section of half-width w.
+
+    Narrow strip (e / sin theta <= 2 w): q = k e^2 / (2 sin theta); otherwise the whole width is
+    in contact, q = 2 k w (e - w sin theta).
+    """
     b = math.sin(theta)
-
-    def f(e):
-        return strip_integrals(e - b * w, b, w, k)["F"] - q
-
-    hi = 1e-4
-    while f(hi) < 0:
-        hi *= 2
-        if hi > 10:
-            raise SpecError("snow.k", k, "is far too soft to carry this load")
-    return brentq(f, 0.0, hi, xtol=1e-14)
+    if b > 0:
+        e = math.sqrt(2.0 * q * b / k)
+        if e / b <= 2 * w:
+            return e
+    return q / (2 * k * w) + b * w
 
 
 def _initial_guess(problem: _Problem, theta: float) -> np.ndarray:
@@ -353,6 +352,13 @@ def _dataset(problem: _Problem, u, Mx, iterations, rnorm, elapsed, solver: Press
     W = mesh.weight
     # --- scalars from the quadrature (consistent with equilibrium)
     normal_force = float(np.sum(W * s["F"]))
+    arm = mesh.x - x_b
+    equilibrium = {
+        "weight_normal_N": float(np.sum(W * t["qw"])),
+        "snow_moment_y_Nm": float(np.sum(W * s["F"] * arm)),
+        "weight_moment_y_Nm": float(np.sum(W * t["qw"] * arm)),
+        "snow_torque_Nm": float(np.sum(W * s["T"])),
+    }
     area = float(np.sum(W * s["width"]))
     length = float(np.sum(W * (s["width"] > 0)))
     # --- output grid
@@ -451,6 +457,7 @@ def _dataset(problem: _Problem, u, Mx, iterations, rnorm, elapsed, solver: Press
         },
     )
     ds.attrs.update({key: (float(v) if isinstance(v, float) else v) for key, v in summary.items()})
+    ds.attrs.update(equilibrium)
     ds.attrs["skisim_version"] = __version__
     ds.attrs["model"] = "seed 000 static beam on p = k d foundation"
     ds.attrs["ski_name"] = ski.name
