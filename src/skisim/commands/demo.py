@@ -16,6 +16,7 @@ SEED000_PRESSURE_CONFIG = {
     "ski": {"preset": "xt165"},
     "snow": {"preset": "hard"},
     "load": {"Fz": "2 kN", "My": "20 N m", "edge_angle": "58 deg"},
+    "solver": {"n_eta": 241},
 }
 
 

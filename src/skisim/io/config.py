@@ -412,7 +412,7 @@ class SkiSection(ConfigSection):
         if form == "default":
             out["preset"] = DEFAULT_SKI_PRESET
         elif form == "construction":
-            construction = _si_strings(dict(self.model_extra))
+            construction = _construction_si(dict(self.model_extra))
             if self.name is not None:
                 construction.setdefault("name", self.name)
                 out.pop("name")
@@ -424,22 +424,45 @@ class SkiSection(ConfigSection):
 DEFAULT_SKI_PRESET = "xt165"
 
 
-def _si_strings(value):
-    """Convert unit strings anywhere in a construction dict to SI numbers (no dimension check:
-    the construction's own validator checks the values)."""
-    if isinstance(value, dict):
-        return {k: _si_strings(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_si_strings(v) for v in value]
-    if isinstance(value, str):
-        from .units import parse_quantity
+#: Dimensions of the construction form's values (skisim.construction.schema), for unit strings.
+_CONSTRUCTION_TABLE_DIMENSIONS = {"planform": "length", "core": "length", "camber": "length"}
+_LAYER_DIMENSIONS = {"thickness": "length", "side_width": "length", "side_height": "length",
+                     "E": "pressure", "G": "pressure", "rho": "density"}
 
-        try:
-            number, factor, _ = parse_quantity(value)
-        except UnitError:
-            return value
-        return float(f"{number * factor:.15g}")
-    return value
+
+def _convert(value, dimension: str, field: str):
+    if not isinstance(value, str):
+        return value
+    try:
+        return to_si(value, dimension)
+    except UnitError as exc:
+        raise ConfigError(field, value, str(exc)) from None
+
+
+def _construction_si(d: dict) -> dict:
+    """Unit strings of a construction-form [ski] converted to SI, with the dimension checked
+    (lengths in [planform], [core], [camber]; layer thicknesses and widths; E, G, rho)."""
+    out = copy.deepcopy(d)
+    for table, dimension in _CONSTRUCTION_TABLE_DIMENSIONS.items():
+        if isinstance(out.get(table), dict):
+            for key, value in out[table].items():
+                out[table][key] = _convert(value, dimension, f"ski.{table}.{key}")
+    layers = out.get("layers")
+    if isinstance(layers, list):
+        for i, layer in enumerate(layers):
+            if not isinstance(layer, dict):
+                continue
+            for key, dimension in _LAYER_DIMENSIONS.items():
+                if key in layer and not (key == "thickness" and layer[key] == "core"):
+                    layer[key] = _convert(layer[key], dimension, f"ski.layers[{i}].{key}")
+            for key in ("material", "side_material"):
+                if isinstance(layer.get(key), dict):
+                    for sub, dimension in (("E", "pressure"), ("G", "pressure"),
+                                           ("rho", "density")):
+                        if sub in layer[key]:
+                            layer[key][sub] = _convert(layer[key][sub], dimension,
+                                                       f"ski.layers[{i}].{key}.{sub}")
+    return out
 
 
 def _validate_construction(construction: dict) -> None:

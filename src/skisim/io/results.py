@@ -8,7 +8,7 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
-__all__ = ["netcdf_safe_attrs", "to_jsonable", "write_json", "write_netcdf"]
+__all__ = ["netcdf_engine", "netcdf_safe_attrs", "to_jsonable", "write_json", "write_netcdf"]
 
 
 def to_jsonable(obj):
@@ -60,7 +60,7 @@ def netcdf_safe_attrs(attrs: Mapping) -> dict:
 
 
 def write_netcdf(ds, path) -> Path:
-    """Write a Dataset to NetCDF-4 (engine "h5netcdf") atomically, with NetCDF-safe attrs.
+    """Write a Dataset to NetCDF atomically, with NetCDF-safe attrs (engine: netcdf_engine()).
 
     Parameters
     ----------
@@ -83,9 +83,21 @@ def write_netcdf(ds, path) -> Path:
     for name in out.variables:
         out[name].attrs = netcdf_safe_attrs(ds[name].attrs)
     tmp = path.with_name(path.name + ".tmp")
-    out.to_netcdf(tmp, engine="h5netcdf")
+    engine = netcdf_engine()
+    out.attrs["netcdf_engine"] = engine
+    out.to_netcdf(tmp, engine=engine)
     os.replace(tmp, path)
     return path
+
+
+def netcdf_engine() -> str:
+    """"h5netcdf" (NetCDF-4) when its HDF5 backend h5py is installed, else "scipy" (NetCDF-3,
+    readable by xarray all the same). h5netcdf >= 1.5 no longer pulls in h5py by itself."""
+    try:
+        import h5py  # noqa: F401
+    except ImportError:
+        return "scipy"
+    return "h5netcdf"
 
 
 def write_json(obj, path) -> Path:

@@ -19,12 +19,31 @@ def _finish(fig, path, plt):
     return path
 
 
+def _resample_from_edge(p_kpa, from_edge_mm, depth_mm, n=160):
+    """Each station's pressure resampled (linear interpolation, no physics) onto a regular grid
+    of distance from the loaded edge, so the zoomed strip has no jagged cells at the edge."""
+    across = np.linspace(0.0, depth_mm, n)
+    out = np.full((p_kpa.shape[0], n), np.nan)
+    for i in range(p_kpa.shape[0]):
+        inside = np.isfinite(p_kpa[i])
+        if inside.sum() < 2:
+            continue
+        order = np.argsort(from_edge_mm[i][inside])
+        d = from_edge_mm[i][inside][order]
+        p = p_kpa[i][inside][order]
+        out[i] = np.interp(across, d, p, left=p[0], right=0.0)
+    return across, np.where(out > 0, out, np.nan)
+
+
 def plot_pressure_map(ds, path=None, levels: int = 12):
     """Filled contours of the pressure over the running surface, as in seed 000's figure.
 
-    Thin lines are levels of constant pressure; the no-contact region is left blank, both edges
-    are drawn as thick lines, the axes are scaled
-    differently (xi along, eta across), the colour bar is in kPa and the peak is marked.
+    Top panel: the whole running surface; thin lines are levels of constant pressure, the
+    no-contact region is left blank, both edges are drawn as thick lines, the axes are scaled
+    differently (xi along, eta across), the colour bar is in kPa and the peak is marked. Bottom
+    panel: the same field against the distance from the loaded edge, zoomed on the contact
+    strip (on hard snow it is a few millimetres wide). The output grid across the base
+    (``[solver] n_eta``) must be fine enough to resolve the strip.
 
     Parameters
     ----------
@@ -39,32 +58,55 @@ def plot_pressure_map(ds, path=None, levels: int = 12):
     plt = figure_module()
     xi = ds["xi"].values
     eta = ds["eta"].values
+    half = ds["half_width"].values
     p_kpa = ds["pressure"].values / 1e3
     shown = np.where(p_kpa > 0, p_kpa, np.nan)  # blank where no contact (and outside the ski)
-    fig, ax = plt.subplots(figsize=(10.0, 3.8), constrained_layout=True)
-    peak = np.nanmax(shown) if np.any(np.isfinite(shown)) else 0.0
-    if peak > 0:
-        bounds = np.linspace(0.0, peak, levels + 1)
-        filled = ax.contourf(xi, eta, shown.T, levels=bounds, cmap="viridis")
-        ax.contour(xi, eta, shown.T, levels=bounds[1:], colors="k", linewidths=0.4)
-        bar = fig.colorbar(filled, ax=ax, pad=0.01)
-        bar.set_label("pressure [kPa]")
-        i, j = np.unravel_index(np.nanargmax(shown), shown.shape)
-        ax.plot(xi[i], eta[j], marker="x", color="red", ms=8, mew=2,
-                label=f"peak {peak:.0f} kPa")
-    half = ds["half_width"].values
-    ax.plot(xi, -half, color="k", lw=2.5, label="right edge (eta = -w)")
-    ax.plot(xi, half, color="0.35", lw=2.5, label="left edge (eta = +w)")
-    ax.set_xlim(xi[0], xi[-1])
-    ax.set_ylim(eta[0] * 1.08, eta[-1] * 1.08)
-    ax.set_aspect("auto")  # xi and eta scaled differently, as in seed 000's figure
-    ax.set_xlabel("xi, distance from the tail end [m]")
-    ax.set_ylabel("eta, across the base [m]")
+    in_contact = np.isfinite(shown)
+    fig, (ax, zoom) = plt.subplots(2, 1, figsize=(10.0, 6.8), constrained_layout=True,
+                                   height_ratios=(1.25, 1.0))
+    peak = float(ds.attrs.get("peak_pressure_Pa", np.nan)) / 1e3
+    if not np.isfinite(peak):
+        peak = float(np.nanmax(shown)) if in_contact.any() else 0.0
     angle = ds.attrs.get("edge_angle_deg")
     title = "Pressure on the running surface (blank: no contact)"
     if angle is not None:
         title += f", edge angle {float(angle):.1f} deg"
     ax.set_title(title)
+    if in_contact.any() and peak > 0:
+        bounds = np.linspace(0.0, max(peak, float(np.nanmax(shown))), levels + 1)
+        xi2, eta2 = np.meshgrid(xi, eta, indexing="ij")
+        # loaded edge: the side where the pressure sits (eta = -w for a positive edge angle)
+        sign = -1.0 if np.nanmean(np.where(in_contact, eta2, np.nan)) < 0 else 1.0
+        from_edge_mm = (eta2 * (-sign) + half[:, None]) * 1e3
+        strip = float(np.nanmax(np.where(in_contact, from_edge_mm, np.nan)))
+        across, resampled = _resample_from_edge(p_kpa, from_edge_mm, max(1.3 * strip, 1.0))
+        for axis, x, y, z in ((ax, xi2, eta2, shown), (zoom, xi, across, resampled.T)):
+            filled = axis.contourf(x, y, z, levels=bounds, cmap="viridis")
+            axis.contour(x, y, z, levels=bounds[1:-1], colors="k", linewidths=0.4)
+        bar = fig.colorbar(filled, ax=[ax, zoom], pad=0.01)
+        bar.set_label("pressure [kPa]")
+        xp = float(ds.attrs.get("peak_xi_m", np.nan))
+        ep = float(ds.attrs.get("peak_eta_m", np.nan))
+        if np.isfinite(xp) and np.isfinite(ep):
+            ax.plot(xp, ep, marker="x", color="red", ms=8, mew=2, ls="none",
+                    label=f"peak {peak:.0f} kPa")
+            hp = float(np.interp(xp, xi, half))
+            zoom.plot(xp, (ep * (-sign) + hp) * 1e3, marker="x", color="red", ms=8, mew=2)
+        zoom.set_ylim(0.0, max(1.3 * strip, 1.0))
+        loaded = "right edge (eta = -w)" if sign < 0 else "left edge (eta = +w)"
+        zoom.set_ylabel(f"from the {loaded.split(' (')[0]} [mm]")
+        zoom.set_title(f"Contact strip along the loaded {loaded}, zoomed across", fontsize=10)
+    else:
+        zoom.set_title("no contact", fontsize=10)
+    ax.plot(xi, -half, color="k", lw=2.5, label="right edge (eta = -w)")
+    ax.plot(xi, half, color="0.35", lw=2.5, label="left edge (eta = +w)")
+    zoom.axhline(0.0, color="k", lw=2.5)
+    for axis in (ax, zoom):
+        axis.set_xlim(xi[0], xi[-1])
+        axis.set_aspect("auto")  # xi and eta scaled differently, as in seed 000's figure
+    ax.set_ylim(eta[0] * 1.08, eta[-1] * 1.08)
+    ax.set_ylabel("eta, across the base [m]")
+    zoom.set_xlabel("xi, distance from the tail end [m]")
     ax.legend(loc="upper right", fontsize=8, framealpha=0.8)
     return _finish(fig, path, plt)
 
