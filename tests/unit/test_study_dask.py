@@ -1,0 +1,60 @@
+"""The same statics study on local processes and on a dask.distributed cluster gives the same
+results. The cluster is a real LocalCluster: a scheduler and two worker processes talking over TCP
+on localhost, started once for this module."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from skisim.studies.runner import run_study
+from skisim.studies.spec import study_from_document
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+# wall-clock metrics differ from run to run by nature; everything else must be identical
+TIMING = ("solve_time_s", "case_wall_time_s")
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  protocol="tcp://", host="127.0.0.1",
+                                  dashboard_address=None) as local_cluster:
+        yield local_cluster
+
+
+def _study(tmp_path):
+    document = {"command": "pressure", "base": str(EXAMPLES / "seed000_pressure.toml"),
+                "axes": {"load.Fz": ["1.5 kN", "2.5 kN"], "snow.k": [5e7, 1e8, 2e8]}}
+    return study_from_document(document, folder=tmp_path, origin="<test>", name="fz-k")
+
+
+def test_local_processes_and_dask_cluster_agree(tmp_path, cluster):
+    assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+    study = _study(tmp_path)
+    local = run_study(study, tmp_path / "local", workers=2, progress=False)
+    remote = run_study(study, tmp_path / "dask", scheduler=cluster.scheduler_address,
+                       progress=False)
+    assert remote.backend == "dask" and remote.workers == 2
+    assert local.backend == "processes"
+    a, b = local.dataset, remote.dataset
+    assert np.all(a["case_status"].values == "ok"), a["case_error"].values
+    assert a.sizes["case"] == b.sizes["case"] == 6
+    compared = [name for name in a.data_vars if name not in TIMING]
+    assert "peak_pressure_Pa" in compared and "carved_radius_m" in compared
+    for name in compared:
+        assert np.array_equal(a[name].values, b[name].values,
+                              equal_nan=a[name].dtype.kind == "f"), name
+    for key in study.swept:
+        assert np.array_equal(a[key].values, b[key].values)
+    # the physics responds to the swept keys (so agreement is not trivially constant)
+    assert len(set(np.round(a["peak_pressure_Pa"].values, 3))) == 6
+
+
+def test_dask_run_resumes_from_the_cache_of_a_local_run(tmp_path, cluster):
+    study = _study(tmp_path)
+    out = tmp_path / "shared"
+    first = run_study(study, out, workers=2, progress=False)
+    again = run_study(study, out, scheduler=cluster.scheduler_address, progress=False)
+    assert (again.n_computed, again.n_cached) == (0, first.n_cases)
