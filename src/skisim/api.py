@@ -10,8 +10,8 @@
 (JSON-ready) and the full :class:`xarray.Dataset`. Commands are looked up in a registry:
 ``register_command(name, target)`` with a callable ``f(cfg) -> (dict, Dataset)`` or a lazy
 ``"module:function"`` string (resolved at the first call, so worker processes need no set-up).
-Built in: "pressure" (statics, seed 000) and "turn" (dynamics, ``skisim.dynamics.cases:run_turn``
-once that module exists).
+Built in: "pressure" (statics, seed 000) and "turn" (dynamics,
+``skisim.dynamics.run:run_turn_config(cfg) -> (summary, Dataset)``, resolved lazily).
 
 ``build_ski(cfg)``, ``build_snow(cfg)``, ``build_load(cfg)`` and ``build_solver(cfg)`` turn the
 sections of a resolved config into the frozen specs of :mod:`skisim.specs`.
@@ -39,7 +39,7 @@ __all__ = [
 #: command name -> callable(cfg) -> (summary, Dataset), or a lazy "module:function" string.
 COMMANDS: dict[str, Callable | str] = {
     "pressure": "skisim.api:run_pressure",
-    "turn": "skisim.dynamics.cases:run_turn",
+    "turn": "skisim.dynamics.run:run_turn_config",
 }
 
 

@@ -2,8 +2,10 @@
 
 Each ``skisim.commands.<name>`` module exposes ``register(subparsers)`` (returning its parser) and
 ``run(args) -> int``. Exit status: 0 success; 2 bad input (``SpecError``/``ConfigError``, one line
-``error: ...`` on stderr, no traceback unless ``--debug``) or bad usage; 1 solver failure
-(``SolverError``) or another run-time failure reported by a command.
+``error: ...`` on stderr, no traceback unless ``--debug``) or bad usage; 1 a solver failure
+(``skisim.statics.SolverError``, ``DivergenceError``: any RuntimeError subclass defined in skisim,
+one line ``error: SolverError: ...``); 130 interrupted. Other exceptions are bugs and show their
+traceback.
 """
 
 from __future__ import annotations
@@ -47,7 +49,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _is_solver_error(exc: BaseException) -> bool:
-    return any(cls.__name__ == "SolverError" for cls in type(exc).__mro__)
+    """A numerical failure of a skisim solver (SolverError, DivergenceError, ...): any
+    RuntimeError subclass defined inside skisim. Exit status 1 with a message."""
+    return isinstance(exc, RuntimeError) and any(
+        cls.__module__.startswith("skisim.") and issubclass(cls, RuntimeError)
+        for cls in type(exc).__mro__)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -74,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except Exception as exc:
         if _is_solver_error(exc) and not debug:
-            print(f"error: solver failed: {exc}", file=sys.stderr)
+            print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr)
             return 1
         raise
 

@@ -148,3 +148,17 @@ def test_real_process_exit_status_and_single_line(tmp_path):
     assert proc.stderr.strip().splitlines() == [
         "error: load.edge_angle = '95 deg': must lie in [0, 90) deg, got 95 deg (a plain number "
         "is radians: write e.g. \"58 deg\", or a plain number of degrees under the key + _deg)"]
+
+
+def test_solver_failure_is_status_1_with_one_line(cli, monkeypatch):
+    from skisim import api
+    from skisim.statics import SolverError
+
+    def failing(cfg):
+        raise SolverError("Newton's method did not converge in 60 iterations")
+
+    monkeypatch.setitem(api.COMMANDS, "pressure", failing)
+    status, out, err = cli("pressure", SEED000)
+    assert status == 1 and out == ""
+    assert err.strip().splitlines() == [
+        "error: SolverError: Newton's method did not converge in 60 iterations"]

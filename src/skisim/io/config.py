@@ -52,8 +52,7 @@ Modules that register sections are imported on demand from :data:`SECTION_MODULE
 does not exist yet is skipped), so a config with ``[scenario]`` loads in a fresh worker process
 without anybody importing the dynamics first. ``ConfigSection`` forbids unknown keys (the error
 lists the valid ones), converts ``X_deg`` aliases of angle fields, and turns validation failures
-into
-ConfigError with dotted names. Build fields with :func:`Quantity` (a float with a dimension and
+into ConfigError with dotted names. Build fields with :func:`Quantity` (a float with a dimension and
 bounds) and :func:`QuantityArray`; a model may set ``exclusive_groups`` (tuples of keys of which at
 most one is kept when an override sets one of them, e.g. ``("Mx", "edge_angle")``) and raise
 :class:`FieldProblem` from validators to name a field relative to the section.
