@@ -12,7 +12,7 @@ from .inertia import ski_inertia
 from .planform import width as planform_width
 from .profiles import camber_height, core_thickness
 from .section import central_column_levels, section_grid, section_properties
-from .torsion import DEFAULT_SERIES_TERMS, layered_rectangle_gj, prandtl_fd_gj
+from .torsion import layered_rectangle_gj, prandtl_fd_gj
 
 DEFAULT_STATIONS = 241
 TORSION_METHODS = ("series+fd", "series", "fd")
@@ -94,7 +94,7 @@ def insert_factor(construction: Construction, xi, cell_size: float = 4.0e-4) -> 
 
 def section_tables(construction: Construction, xi, torsion: str = "series+fd",
                    fd_cell_size: float | None = None, fd_samples: int = 21,
-                   series_terms: int = DEFAULT_SERIES_TERMS) -> dict[str, np.ndarray]:
+                   series_terms: int | None = None) -> dict[str, np.ndarray]:
     """All section properties of a construction at stations ``xi``.
 
     Parameters
@@ -117,8 +117,9 @@ def section_tables(construction: Construction, xi, torsion: str = "series+fd",
         Largest cell of the Prandtl solves. [m]  Default 4e-4 for the factor, 1e-4 for "fd".
     fd_samples : int
         Number of stations where the insert factor is computed.
-    series_terms : int
-        Number of sine terms of the series.
+    series_terms : int or None
+        Number of sine terms of the series (None: automatic, see
+        :func:`~skisim.construction.torsion.layered_rectangle_gj`).
 
     Returns
     -------

@@ -32,6 +32,7 @@ import scipy.sparse.linalg as spla
 from scipy.special import zeta as hurwitz_zeta
 
 DEFAULT_SERIES_TERMS = 64
+MAX_SERIES_TERMS = 4096
 
 
 def saint_venant_rectangle_gj(G, width, thickness, n_terms: int = 200) -> np.ndarray:
@@ -100,7 +101,7 @@ def _odd_power_tail(power: float, n_terms: int) -> float:
     return float(2.0**-power * hurwitz_zeta(power, n_terms + 0.5))
 
 
-def layered_rectangle_gj(width, thickness, G, n_terms: int = DEFAULT_SERIES_TERMS,
+def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
                          tail_correction: bool = True) -> np.ndarray:
     """Torsional stiffness of a rectangle of full-width horizontal layers (series solution).
 
@@ -112,10 +113,13 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int = DEFAULT_SERIES_TERM
         Thickness of each layer, bottom to top (zero allowed). [m]
     G : array_like (n, k)
         Shear modulus of each layer. [Pa]
-    n_terms : int
-        Number of odd sine terms m = 1, 3, ..., 2 n_terms - 1 solved exactly.
+    n_terms : int or None
+        Number of odd sine terms m = 1, 3, ..., 2 n_terms - 1 solved exactly. None: 64, or
+        more (at most 4096) until alpha t >= 2 in the thinnest layer, where the tail
+        correction is valid.
     tail_correction : bool
-        Add the asymptotic sum of the omitted terms (see Notes).
+        Add the asymptotic sum of the omitted terms (see Notes) at the stations where it is
+        valid (alpha_N t_min >= 2).
 
     Returns
     -------
@@ -128,23 +132,34 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int = DEFAULT_SERIES_TERM
     the source expanded as 1 = sum (4 / (m pi)) sin(alpha_m y). In layer k (local coordinate
     s in [0, t_k]) the ODE phi'' - alpha^2 phi = -8 G_k / (m pi) is solved exactly:
 
-        phi_m = c G_k + A_k exp(-alpha s) + B_k exp(-alpha (t_k - s)),  c = 8 / (m pi alpha^2),
+        phi_m / c = G_k + A_k C(s) + B_k S(s),   c = 8 / (m pi alpha^2),
+        C = cosh(alpha (s - t_k/2)) / cosh(alpha t_k/2),
+        S = sinh(alpha (s - t_k/2)) / cosh(alpha t_k/2)
 
-    (decaying exponentials: no overflow for large alpha t). phi_m = 0 at the base and the top;
+    (bounded by 1 for large alpha t and independent for small alpha t, so the system stays well
+    conditioned for thin and for very wide sections). phi_m = 0 at the base and the top;
     phi_m and phi_m' / G continuous at each interface; a banded 2k x 2k system per term, solved
-    for all stations and terms at once. Then
+    for all stations and terms at once. Then, with th_k = tanh(alpha t_k / 2),
 
-        GJ = sum_m (4 b / (m pi)) sum_k [c G_k t_k + (A_k + B_k)(1 - exp(-alpha t_k)) / alpha].
+        GJ = sum_m (4 b / (m pi)) c sum_k [G_k t_k + A_k 2 th_k / alpha].
 
     Tail: for alpha t_k >> 1 each term tends to 32 b^3 S1 / (m pi)^4 - 32 b^4 S2 / (m pi)^5 with
     S1 = sum G_k t_k and S2 = G_bottom + G_top + sum_interfaces (G_k - G_k+1)^2 / (G_k + G_k+1)
     (boundary layers at the faces and interfaces); the omitted terms are summed with the Hurwitz
-    zeta function. The one-layer case reduces to Saint-Venant's rectangle.
+    zeta function. The asymptotic form needs alpha t_k >> 1 in every layer: measured, the
+    corrected sum converges fast once alpha_N t_min >= 2 (ski sections: 64 terms give 1e-6 to
+    1e-9), so the number of terms is raised to reach that. The one-layer case reduces to
+    Saint-Venant's rectangle.
     """
     b = np.atleast_1d(np.asarray(width, dtype=float))
     t = np.atleast_2d(np.asarray(thickness, dtype=float))
     g_abs = np.atleast_2d(np.asarray(G, dtype=float))
     n_st, n_lay = t.shape
+    t_min = _thinnest_run(t, g_abs)
+    if n_terms is None:
+        # enough terms for the asymptotic tail to be valid: alpha t >= 2 in the thinnest layer
+        needed = int(np.ceil(np.max(b / (np.pi * t_min)) + 0.5))
+        n_terms = max(DEFAULT_SERIES_TERMS, min(needed, MAX_SERIES_TERMS))
     g_ref = np.max(g_abs, axis=1, keepdims=True)
     g = g_abs / g_ref                                    # O(1) entries in the system
     m = 2.0 * np.arange(n_terms) + 1.0
@@ -155,40 +170,64 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int = DEFAULT_SERIES_TERM
         sl = slice(start, min(start + chunk, n_st))
         nb = sl.stop - sl.start
         alpha = m[None, :] * np.pi / b[sl, None]                       # (nb, N)
-        decay = np.exp(-alpha[:, :, None] * t[sl, None, :])            # (nb, N, K)
+        th = np.tanh(0.5 * alpha[:, :, None] * t[sl, None, :])         # (nb, N, K)
         gk = np.broadcast_to(g[sl, None, :], (nb, n_terms, n_lay))
         mat = np.zeros((nb, n_terms, size, size))
         rhs = np.zeros((nb, n_terms, size))
-        # base: phi(0) = 0
+        # base: phi(0) = 0  (C = 1, S = -th at the bottom face)
         mat[:, :, 0, 0] = 1.0
-        mat[:, :, 0, 1] = decay[:, :, 0]
+        mat[:, :, 0, 1] = -th[:, :, 0]
         rhs[:, :, 0] = -gk[:, :, 0]
         for k in range(n_lay - 1):
             r = 2 * k + 1
             a0, b0, a1, b1 = 2 * k, 2 * k + 1, 2 * k + 2, 2 * k + 3
-            mat[:, :, r, a0] = decay[:, :, k]
-            mat[:, :, r, b0] = 1.0
+            # phi continuous: top of layer k = bottom of layer k + 1
+            mat[:, :, r, a0] = 1.0
+            mat[:, :, r, b0] = th[:, :, k]
             mat[:, :, r, a1] = -1.0
-            mat[:, :, r, b1] = -decay[:, :, k + 1]
+            mat[:, :, r, b1] = th[:, :, k + 1]
             rhs[:, :, r] = gk[:, :, k + 1] - gk[:, :, k]
-            mat[:, :, r + 1, a0] = -decay[:, :, k] / gk[:, :, k]
+            # phi' / G continuous (C' / alpha = +-th, S' / alpha = 1 at the faces)
+            mat[:, :, r + 1, a0] = th[:, :, k] / gk[:, :, k]
             mat[:, :, r + 1, b0] = 1.0 / gk[:, :, k]
-            mat[:, :, r + 1, a1] = 1.0 / gk[:, :, k + 1]
-            mat[:, :, r + 1, b1] = -decay[:, :, k + 1] / gk[:, :, k + 1]
-        mat[:, :, -1, -2] = decay[:, :, -1]
-        mat[:, :, -1, -1] = 1.0
+            mat[:, :, r + 1, a1] = th[:, :, k + 1] / gk[:, :, k + 1]
+            mat[:, :, r + 1, b1] = -1.0 / gk[:, :, k + 1]
+        # top: phi(t) = 0  (C = 1, S = +th at the top face)
+        mat[:, :, -1, -2] = 1.0
+        mat[:, :, -1, -1] = th[:, :, -1]
         rhs[:, :, -1] = -gk[:, :, -1]
         coef = np.linalg.solve(mat, rhs[..., None])[..., 0]
-        a_k, b_k = coef[..., 0::2], coef[..., 1::2]
-        layer_int = gk * t[sl, None, :] + (a_k + b_k) * (1.0 - decay) / alpha[:, :, None]
+        a_k = coef[..., 0::2]
+        layer_int = gk * t[sl, None, :] + a_k * 2.0 * th / alpha[:, :, None]
         c = 8.0 / (m[None, :] * np.pi * alpha**2)
         terms = 4.0 * b[sl, None] / (m[None, :] * np.pi) * c * np.sum(layer_int, axis=2)
         out[sl] = g_ref[sl, 0] * np.sum(terms, axis=1)
     if tail_correction:
         s1 = np.sum(g_abs * t, axis=1)
         s2 = _boundary_layer_sum(t, g_abs)
-        out += (32.0 * b**3 * s1 / np.pi**4 * _odd_power_tail(4.0, n_terms)
+        valid = (2 * n_terms - 1) * np.pi * t_min / b >= 2.0
+        out += valid * (32.0 * b**3 * s1 / np.pi**4 * _odd_power_tail(4.0, n_terms)
                 - 32.0 * b**4 * s2 / np.pi**5 * _odd_power_tail(5.0, n_terms))
+    return out
+
+
+def _thinnest_run(thickness: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """Thickness of the thinnest run of adjacent levels of equal G at each station. [m]
+
+    Levels of the same material (a layer split by an insert's top, zero-height levels) form one
+    layer for the stress function; only jumps of G create boundary layers."""
+    out = np.empty(thickness.shape[0])
+    for i, (t_row, g_row) in enumerate(zip(thickness, G, strict=True)):
+        runs, current = [], t_row[0]
+        for k in range(1, t_row.size):
+            if g_row[k] == g_row[k - 1] or t_row[k] == 0:
+                current += t_row[k]
+            else:
+                runs.append(current)
+                current = t_row[k]
+        runs.append(current)
+        runs = [r for r in runs if r > 0]
+        out[i] = min(runs)
     return out
 
 
