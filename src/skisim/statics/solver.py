@@ -185,6 +185,31 @@ def _initial_guess(problem: _Problem, theta: float) -> np.ndarray:
     return u
 
 
+def _rigid_guess(problem: _Problem, theta: float) -> np.ndarray:
+    """The unloaded (rigid) ski at a uniform edge angle, pressed into the snow just enough that
+    the snow carries Fz plus its weight: the better start for light loads, which the ski
+    carries near its contact points without bending to the snow."""
+    m = problem.mesh
+    cos, sin = math.cos(theta), math.sin(abs(theta))
+    target = problem.load.Fz + float(np.sum(m.weight * problem.weight_scale)) * cos
+
+    def excess(h0):
+        a = (h0 - m.camber) * cos
+        return float(np.sum(m.weight * strip_integrals(a, sin, m.half_width, problem.k)["F"]))
+
+    lo = float(np.min(m.camber - m.half_width * sin / max(cos, 1e-9)))
+    step = 1e-4
+    while excess(lo + step) < target:
+        step *= 2
+        if step > 10:
+            raise SpecError("snow.k", problem.k, "is far too soft to carry this load")
+    h0 = brentq(lambda h: excess(h) - target, lo, lo + step, xtol=1e-14)
+    u = np.zeros(m.n_dofs)
+    u[0::3] = h0
+    u[2::3] = theta
+    return u
+
+
 def _roll_estimate(problem: _Problem, ski: Ski) -> float:
     """Edge angle at which a uniformly loaded strip balances Mx (for the Newton start)."""
     L = problem.load
@@ -219,6 +244,12 @@ def _check_load(ski: Ski, load: StaticLoad, x_b: float, weight: float):
         raise SpecError("load.Fz", load.Fz,
                         "the snow cannot carry this load: Fz plus the ski's weight must press the "
                         "ski onto the snow (be positive)")
+    lever = 0.5 * ski.contact_length
+    if abs(load.My) >= (load.Fz + weight) * lever:
+        raise SpecError("load.My", load.My,
+                        "the snow cannot carry this load: |My| exceeds (Fz + weight) x half the "
+                        f"contact length = {(load.Fz + weight) * lever:.4g} N m, the ski would "
+                        "tip over its shovel or tail")
     if load.Mx is not None:
         w_max = float(ski.width.max()) / 2
         if abs(load.Mx) >= (load.Fz + weight) * w_max:
@@ -266,14 +297,74 @@ def solve_pressure(ski: Ski, snow: Snow, load: StaticLoad, solver: PressureSolve
     _check_load(ski, load, x_b, problem.weight)
     edge_mode = load.edge_angle is not None
     theta0 = load.edge_angle if edge_mode else _roll_estimate(problem, ski)
-    u = _initial_guess(problem, theta0)
-    Mx = 0.0 if edge_mode else load.Mx
-    if edge_mode:  # Mx start: the moment of the uniform strip at that angle
-        R, _, t = problem.residual(u, 0.0)
-        Mx = float(np.sum(mesh.weight * -t["strip"]["T"]))
-    u, Mx, iterations, rnorm = _newton(problem, u, Mx, edge_mode, solver)
+    try:
+        u, Mx, iterations, rnorm = _newton_from(problem, _initial_guess, theta0, solver)
+    except SolverError:
+        try:
+            u, Mx, iterations, rnorm = _newton_from(problem, _rigid_guess, theta0, solver)
+        except SolverError:
+            if edge_mode:
+                raise
+            u, Mx, iterations, rnorm = _solve_by_roll_bracketing(problem, ski, snow, load,
+                                                                 x_b, solver)
     elapsed = time.perf_counter() - t0
     return _dataset(problem, u, Mx, iterations, rnorm, elapsed, solver)
+
+
+def _newton_from(problem: _Problem, guess, theta0: float, solver: PressureSolver):
+    """Newton's method from one of the starting shapes; in edge-angle mode the starting Mx is
+    the snow's moment on that shape."""
+    u = guess(problem, theta0)
+    edge_mode = problem.load.edge_angle is not None
+    if edge_mode:
+        _, _, t = problem.residual(u, 0.0)
+        Mx = float(np.sum(problem.mesh.weight * -t["strip"]["T"]))
+    else:
+        Mx = problem.load.Mx
+    return _newton(problem, u, Mx, edge_mode, solver)
+
+
+def _solve_by_roll_bracketing(problem: _Problem, ski, snow, load, x_b, solver):
+    """Mx mode, robust fallback: find the edge angle whose holding moment is Mx by bracketing
+    over prescribed-angle solves, then polish with Newton in Mx mode from there."""
+    sign = 1.0 if load.Mx >= 0 else -1.0
+
+    def holding(theta):
+        trial = StaticLoad(Fz=load.Fz, My=load.My, edge_angle=theta, binding_xi=x_b,
+                           plate_length=load.plate_length)
+        sub = _Problem(problem.mesh, problem.k, trial, x_b)
+        try:
+            return _newton_from(sub, _initial_guess, theta, solver)
+        except SolverError:
+            return _newton_from(sub, _rigid_guess, theta, solver)
+
+    # the holding moment rises with the angle, peaks (near 80 deg on the presets) and falls
+    # again as the ski stands on its edge; the stable solution is the lowest angle that holds Mx
+    angles = np.radians([2.0, 10, 20, 30, 40, 50, 60, 70, 75, 80, 84, 87])
+    moments = []
+    for th in angles:
+        try:
+            moments.append(sign * holding(sign * th)[1])
+        except SolverError:
+            moments.append(float("nan"))
+    moments = np.array(moments)
+    cap = np.nanmax(moments) if np.any(np.isfinite(moments)) else float("nan")
+    target = abs(load.Mx)
+    if not target < cap:
+        raise SpecError("load.Mx", load.Mx,
+                        "the snow cannot carry this load: the ski would roll over its edge; at "
+                        f"Fz = {load.Fz:g} N the largest edging moment is about {cap:.4g} N m")
+    above = np.nonzero(np.nan_to_num(moments, nan=-np.inf) >= target)[0][0]
+    lo = 0.0 if above == 0 else angles[above - 1]
+    theta = brentq(lambda th: sign * holding(sign * th)[1] - target, lo, angles[above],
+                   xtol=1e-10)
+    u, mx, it, r = holding(sign * theta)
+    try:
+        u, mx, it2, r = _newton(problem, u, load.Mx, False, solver)
+        it += it2
+    except SolverError:
+        pass  # keep the bracketed solution: its Mx matches to the bracketing tolerance
+    return u, mx, it, r
 
 
 def _solve_step(problem, J, R, u, edge_mode, theta_target):
