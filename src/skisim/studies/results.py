@@ -199,10 +199,11 @@ def write_csv(dataset, path: Path) -> Path:
     with tmp.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(columns)
+        arrays = [dataset[name].values for name in columns]  # once: indexing xarray is slow
         for i in range(dataset.sizes["case"]):
             row = []
-            for name in columns:
-                value = dataset[name].values[i]
+            for values in arrays:
+                value = values[i]
                 if isinstance(value, float | np.floating):
                     row.append("" if math.isnan(value) else repr(float(value)))
                 else:

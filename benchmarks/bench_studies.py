@@ -1,0 +1,112 @@
+"""Throughput of the study runner on a 1000-case statics sweep.
+
+Prints
+- the bare solve: ``skisim.api.run("pressure", cfg)`` in a loop in this process [ms/case];
+- the runner in this process (``--workers 0``): per-case overhead over the bare solve [ms, %];
+- the runner with 1 and 2 local worker processes: cases/s and the scaling efficiency
+  (cases/s with 2 workers) / (2 x cases/s with 1 worker);
+- optionally (``--dask``) the same with a 2-worker dask LocalCluster over TCP.
+
+Every run starts from an empty study directory, so all cases are computed. Worker start-up
+(imports, the first solve) is included in the wall times, as a user would see it.
+
+    python benchmarks/bench_studies.py [--cases 1000] [--dask]
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def sweep(n_cases: int) -> dict:
+    """A statics study of ``n_cases`` cases: Fz x snow k x My on the seed 000 load case."""
+    n_fz = 10
+    n_k = 10
+    n_my = max(1, n_cases // (n_fz * n_k))
+    return {"command": "pressure", "base": str(EXAMPLES / "seed000_pressure.toml"),
+            "axes": {"load.Fz": {"start": 1000.0, "stop": 3000.0, "num": n_fz},
+                     "snow.k": {"start": 3e8, "stop": 3e9, "num": n_k, "log": True},
+                     "load.My": {"start": 0.0, "stop": 40.0, "num": n_my}}}
+
+
+def bare_solve_seconds(configs: list[dict], repeat: int) -> float:
+    """Mean wall time of api.run over ``repeat`` configs (after one warm-up solve). [s]"""
+    from skisim import api
+
+    api.run("pressure", configs[0])
+    chosen = configs[:: max(1, len(configs) // repeat)][:repeat]
+    start = time.perf_counter()
+    for cfg in chosen:
+        api.run("pressure", cfg)
+    return (time.perf_counter() - start) / len(chosen)
+
+
+def timed_study(study, **options) -> tuple[float, object]:
+    from skisim.studies.runner import run_study
+
+    folder = Path(tempfile.mkdtemp(prefix="skisim-bench-"))
+    try:
+        start = time.perf_counter()
+        result = run_study(study, folder / "study", progress=False, **options)
+        return time.perf_counter() - start, result
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=1000)
+    parser.add_argument("--dask", action="store_true", help="also time a dask LocalCluster")
+    args = parser.parse_args()
+
+    from skisim.studies.spec import resolve_cases, study_from_document
+
+    study = study_from_document(sweep(args.cases), folder=EXAMPLES, origin="bench",
+                                name="bench")
+    n = len(study.cases)
+    start = time.perf_counter()
+    configs = resolve_cases(study)
+    resolve_ms = (time.perf_counter() - start) / n * 1e3
+    bare = bare_solve_seconds(configs, repeat=min(200, n))
+    print(f"statics sweep: {n} cases (Fz x k x My on examples/seed000_pressure.toml)")
+    print(f"bare solve (api.run, this process):      {bare * 1e3:8.2f} ms/case")
+    print(f"config resolution in the runner:         {resolve_ms:8.3f} ms/case")
+
+    wall0, result0 = timed_study(study, workers=0)
+    failed = len(result0.failures)
+    overhead = wall0 / n - bare
+    print(f"runner, this process (--workers 0):      {wall0 / n * 1e3:8.2f} ms/case -> "
+          f"overhead {overhead * 1e3:6.3f} ms/case = {100 * overhead / bare:5.1f} % of a solve"
+          f" ({failed} failed)")
+    rates = {}
+    for workers in (1, 2):
+        wall, result = timed_study(study, workers=workers)
+        rates[workers] = n / wall
+        print(f"runner, {workers} worker process{'es' if workers > 1 else '  '}:       "
+              f"{rates[workers]:8.1f} cases/s  (wall {wall:6.2f} s, batch {result.batch_size}, "
+              f"{len(result.failures)} failed)")
+    print(f"scaling efficiency 2 vs 1 worker:         {rates[2] / (2 * rates[1]):8.2f}")
+    print(f"ideal rate of 1 core from the bare solve: {1 / bare:8.1f} cases/s")
+    if args.dask:
+        from distributed import LocalCluster
+
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, protocol="tcp://",
+                          host="127.0.0.1", dashboard_address=None) as cluster:
+            wall, result = timed_study(study, scheduler=cluster.scheduler_address)
+        print(f"runner, dask LocalCluster (2 workers):   {n / wall:8.1f} cases/s  "
+              f"(wall {wall:6.2f} s, batch {result.batch_size})")
+    times = result0.dataset["case_wall_time_s"].values
+    print(f"case wall time in the runner: median {np.median(times) * 1e3:.2f} ms, "
+          f"max {times.max() * 1e3:.1f} ms")
+
+
+if __name__ == "__main__":
+    main()
