@@ -35,10 +35,11 @@ P_HARDNESS, P_SHEAR, P_MU0, P_MU1, P_F1, P_F2, P_RULE, P_V_SHEAR, P_V_FRICTION, 
 N_PARAMS = 14
 
 # ------------------------------------------------------------------ output column indices
-O_DEPTH, O_NORMAL, O_LATERAL, O_SHEAR_USE, O_UNLOAD, O_LAT_VEL, O_FRICTION, O_EDGE_ANGLE = range(8)
+O_DEPTH, O_NORMAL, O_LATERAL, O_SHEAR_USE, O_UNLOAD, O_LAT_VEL, O_FRICTION, O_EDGE_SINE = range(8)
 N_OUT = 8
+N_SCRATCH = 8
 OUTPUT_NAMES = ("penetration", "normal_force", "lateral_force", "shear_utilisation",
-                "unloading_factor", "lateral_velocity", "friction_force", "local_edge_angle")
+                "unloading_factor", "lateral_velocity", "friction_force", "local_edge_sine")
 
 
 def _axes(xmat, body):
@@ -126,9 +127,11 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
     Fp = laws.penetration_force(area, L, params[P_HARDNESS], factor, rate, params[P_DAMPING])
     Fp = np.where(area > 0, Fp, 0.0)
 
-    left_low = depth_left >= depth_right
-    sgn = np.where(left_low, 1.0, -1.0)[:, None]
-    tangent = ex + sgn * (dhw[:, None] * y + hw[:, None] * dy)
+    # direction of the line of centroids of the displaced snow, c(xi) + eta_c(xi) y(xi), with
+    # d eta_c / d xi ~ (eta_c / w) dw/dxi: the cutting edge's sidecut direction for an edged ski,
+    # the centre line for a flat one
+    frac = (eta_c / hw)[:, None]
+    tangent = ex + frac * dhw[:, None] * y + eta_c[:, None] * dy
     th = tangent.copy()
     th[:, 2] = 0.0
     th /= np.linalg.norm(th, axis=1, keepdims=True)
@@ -140,8 +143,8 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
     cap_right = laws.shear_force_magnitude(np.maximum(depth_left, 0.0), L, params[P_SHEAR])
     cap_left = laws.shear_force_magnitude(np.maximum(depth_right, 0.0), L, params[P_SHEAR])
     F_lat = -cap_right * ramp_right + cap_left * ramp_left     # along n_right
-    use = np.where(v_lat > 0, ramp_right, ramp_left)
-    use = np.where((cap_right + cap_left) > 0, use, 0.0)
+    use = np.where(v_lat > 0, np.where(cap_right > 0, ramp_right, 0.0),
+                   np.where(cap_left > 0, ramp_left, 0.0))
     speed = np.hypot(vel[:, 0], vel[:, 1])
     mu = laws.friction_coefficient(speed, params[P_MU0], params[P_MU1])
     F_fric = -mu * Fp * v_tan / np.sqrt(v_tan**2 + params[P_V_FRICTION] ** 2)
@@ -168,7 +171,7 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
     out[:, O_UNLOAD] = factor
     out[:, O_LAT_VEL] = v_lat
     out[:, O_FRICTION] = F_fric
-    out[:, O_EDGE_ANGLE] = np.arcsin(np.clip(-y[:, 2], -1.0, 1.0))
+    out[:, O_EDGE_SINE] = -y[:, 2]
     return xfrc, out
 
 
@@ -177,7 +180,7 @@ def _make_numba_kernel():
 
     @numba.njit(cache=True, fastmath=False, boundscheck=False)
     def kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
-               ski_start, params, xfrc, out):
+               ski_start, params, xfrc, out, scratch):
         H = params[P_HARDNESS]
         pstar = params[P_SHEAR]
         mu0 = params[P_MU0]
@@ -200,7 +203,6 @@ def _make_numba_kernel():
             for j in range(6):
                 xfrc[drag_body, j] = 0.0
         # ---- pass 1: geometry and penetration; keep what pass 2 needs in `out` + scratch
-        scratch = np.empty((K, 16))
         for k in range(K):
             b = sub_int[k, 0]
             pb = sub_int[k, 1]
@@ -273,17 +275,17 @@ def _make_numba_kernel():
             eta = moment / integral if integral > 0 else 0.0
             depth = max(max(dL, dR), 0.0)
             out[k, O_DEPTH] = depth
-            out[k, O_EDGE_ANGLE] = np.arcsin(min(1.0, max(-1.0, -yz)))
+            out[k, O_EDGE_SINE] = -yz
             scratch[k, 0] = cx + eta * yx
             scratch[k, 1] = cy + eta * yy
             scratch[k, 2] = cz + eta * yz
             scratch[k, 3] = area
             scratch[k, 4] = dL
             scratch[k, 5] = dR
-            sg = 1.0 if dL >= dR else -1.0
+            frac = eta / hw
             dhw = sub_float[k, 4]
-            scratch[k, 6] = exx + sg * (dhw * yx + hw * dyx)
-            scratch[k, 7] = exy + sg * (dhw * yy + hw * dyy)
+            scratch[k, 6] = exx + frac * dhw * yx + eta * dyx
+            scratch[k, 7] = exy + frac * dhw * yy + eta * dyy
         # ---- pass 2: unloading (frontal max, tail -> tip order) and forces
         for i in range(ski_start.shape[0] - 1):
             lo = ski_start[i]
@@ -336,8 +338,10 @@ def _make_numba_kernel():
                 cap_l = pstar * max(dR, 0.0) * L
                 F_lat = -cap_r * ramp_r + cap_l * ramp_l
                 use = 0.0
-                if cap_r + cap_l > 0:
-                    use = ramp_r if v_lat > 0 else ramp_l
+                if v_lat > 0 and cap_r > 0:
+                    use = ramp_r
+                elif v_lat <= 0 and cap_l > 0:
+                    use = ramp_l
                 speed = np.sqrt(vx * vx + vy * vy)
                 mu = mu0 + mu1 * speed
                 F_f = -mu * Fp * v_tan / np.sqrt(v_tan * v_tan + v_fric * v_fric)
@@ -383,17 +387,17 @@ _NUMBA_KERNEL = None
 
 
 def contact_forces_numba(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
-                         ski_start, params, xfrc, out):
+                         ski_start, params, xfrc, out, scratch=None):
     """Snow contact forces, compiled: same law as :func:`contact_forces_reference`.
 
     Writes the forces into ``xfrc`` (``MjData.xfrc_applied``, rows of the contact bodies are
-    overwritten) and the diagnostics into ``out`` (K, N_OUT), both in place.
+    overwritten) and the diagnostics into ``out`` (K, N_OUT), both in place. ``scratch`` is a
+    (K, N_SCRATCH) work array (allocated when None; pass one to avoid the allocation).
     """
-    global _NUMBA_KERNEL
-    if _NUMBA_KERNEL is None:
-        _NUMBA_KERNEL = _make_numba_kernel()
-    _NUMBA_KERNEL(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
-                  ski_start, params, xfrc, out)
+    if scratch is None:
+        scratch = np.empty((sub_int.shape[0], N_SCRATCH))
+    get_numba_kernel()(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+                       ski_start, params, xfrc, out, scratch)
 
 
 def get_numba_kernel():

@@ -87,6 +87,7 @@ class SkiPhysics:
                          if layout.frame_body else -1)
         self.body_rootid = np.ascontiguousarray(m.body_rootid)
         self.out = np.zeros((self.sub_int.shape[0], kn.N_OUT))
+        self.scratch = np.zeros((self.sub_int.shape[0], kn.N_SCRATCH))
         self.params = np.zeros(kn.N_PARAMS)
         self.set_snow(snow, drag_area)
         self.kernel_name = kernel
@@ -141,7 +142,7 @@ class SkiPhysics:
         if self._kernel is not None:
             self._kernel(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid,
                          self.sub_int, self.sub_float, self.ski_start, self.params,
-                         d.xfrc_applied, self.out)
+                         d.xfrc_applied, self.out, self.scratch)
         else:
             xfrc, out = kn.contact_forces_reference(
                 d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid, self.sub_int,
@@ -161,7 +162,7 @@ class SkiPhysics:
             for _ in range(n):
                 step1(m, d)
                 k(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, *args, d.xfrc_applied,
-                  self.out)
+                  self.out, self.scratch)
                 step2(m, d)
         else:
             for _ in range(n):
@@ -213,7 +214,7 @@ class SkiPhysics:
 
     def local_edge_angle(self) -> np.ndarray:
         """Local edge angle of the running surface per sub-segment, (n_ski, n_sub). [rad]"""
-        return self.out[:, kn.O_EDGE_ANGLE].reshape(self.n_ski, -1)
+        return np.arcsin(np.clip(self.out[:, kn.O_EDGE_SINE], -1.0, 1.0)).reshape(self.n_ski, -1)
 
     def edge_angle(self) -> np.ndarray:
         """Edge angle of each ski at its binding segment (positive = left edge down). [rad]"""

@@ -206,7 +206,10 @@ class DynamicsSolver:
     settle_time : float
         Duration of the settling phase before t = 0 (normal gravity only, damped snow). [s]
     settle_damping : float
-        Normal damping c of the snow during settling. [s/m]
+        Normal damping c of the snow during settling (about critical for the sledge's heave:
+        c F_p = 2 M omega). [s/m]
+    settle_joint_damping_factor : float
+        Joint damping is multiplied by this during settling (damps the skis' bending modes). [-]
     record_interval : float
         Sampling interval of the recorded time series. [s]
     kernel : str
@@ -222,8 +225,9 @@ class DynamicsSolver:
     segments: int = 19
     segment_layout: str = "equal"
     joint_damping_ratio: float = 2.0e-3
-    settle_time: float = 0.4
-    settle_damping: float = 20.0
+    settle_time: float = 0.8
+    settle_damping: float = 12.0
+    settle_joint_damping_factor: float = 10.0
     record_interval: float = 0.01
     kernel: str = "numba"
     check_interval: int = 50
@@ -241,7 +245,8 @@ class DynamicsSolver:
         if self.segment_layout not in ("equal", "shovel"):
             raise SpecError("solver.segment_layout", self.segment_layout,
                             "must be 'equal' or 'shovel'")
-        for name in ("joint_damping_ratio", "settle_time", "settle_damping"):
+        for name in ("joint_damping_ratio", "settle_time", "settle_damping",
+                     "settle_joint_damping_factor"):
             object.__setattr__(self, name, _pos(f"solver.{name}", getattr(self, name), True))
         object.__setattr__(self, "record_interval",
                            _pos("solver.record_interval", self.record_interval))

@@ -1,0 +1,311 @@
+"""Simulation of the seed-001 sledge turn: settle, launch, integrate, record an xarray.Dataset.
+
+Public entry point: :func:`simulate_turn`. The procedure (``docs/theory/sledge.md``):
+
+1. build the sledge with the ski's EI scaled by ``scenario.stiffness_scale``;
+2. place it with the skis' long axis at ``start_angle`` from the fall line, standing on the
+   uphill (default) or downhill edges, the edges at the estimated static penetration;
+3. *settle*: ``solver.settle_time`` seconds under the slope-normal gravity component only
+   (no pull along the slope) with a damped snow response (``solver.settle_damping``) and
+   stronger joint damping, so the run starts from rest in equilibrium instead of a drop;
+4. reset the clock and all velocities, launch with ``v0`` along the skis, switch on the full
+   gravity and integrate for ``duration``, recording every ``solver.record_interval``;
+5. stop early with a status: "stopped" (speed below 0.05 m/s), "tipped" (the frame rolled or
+   pitched more than 45 deg beyond its start), "diverged".
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import asdict
+
+import mujoco
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+from ..snow import laws
+from ..specs import Ski, Slope, Snow
+from ..specs.dynamics import ContactSettings, DynamicsSolver, Sledge, TurnScenario
+from .model import GRAVITY, build_sledge
+from .physics import DivergenceError, SkiPhysics
+
+__all__ = ["simulate_turn", "prepare_sledge", "launch", "STATUS_COMPLETED"]
+
+STATUS_COMPLETED = "completed"
+STOP_SPEED = 0.05          # m/s: below this after the launch the sledge has stopped
+TIP_ANGLE = math.radians(45.0)
+
+
+def _yaw_quat(angle):
+    return np.array([math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)])
+
+
+def prepare_sledge(scenario: TurnScenario, ski: Ski, snow: Snow | None, slope: Slope,
+                   sledge: Sledge, solver: DynamicsSolver | None = None,
+                   contact: ContactSettings | None = None, settle: bool = True) -> SkiPhysics:
+    """Build the sledge physics, place it at the start pose and let it settle (at rest).
+
+    Returns the :class:`SkiPhysics` with the model's gravity still set to the slope-normal
+    component only; :func:`launch` starts the run.
+    """
+    solver = solver or DynamicsSolver()
+    contact = contact or ContactSettings()
+    ski_eff = ski.scaled(EI=scenario.stiffness_scale) if scenario.stiffness_scale != 1 else ski
+    phi = scenario.start_angle
+    edges_left = (scenario.edges == "uphill") == (phi >= 0)
+    theta = scenario.edge_angle
+    spec, layout = build_sledge(ski_eff, sledge, theta, slope.inclination, solver, contact,
+                                edges_left=edges_left)
+    ph = SkiPhysics(spec, layout, snow, contact, drag_area=sledge.drag_area,
+                    kernel=solver.kernel, max_speed=solver.max_speed)
+    ph.scenario, ph.ski, ph.slope, ph.sledge, ph.solver = scenario, ski_eff, slope, sledge, solver
+    ph.edges_left = edges_left
+    m, d = ph.model, ph.data
+    # initial height: lower edge at the binding at the estimated static penetration
+    binding_xi = layout.chains[0].binding_xi
+    hw = float(ski_eff.width_at(binding_xi)) / 2
+    weight_normal = ph.total_mass() * GRAVITY * math.cos(slope.inclination)
+    e0 = 0.0
+    if snow is not None:
+        q = weight_normal / (2 * ski_eff.contact_length)
+        e0 = (float(laws.wedge_penetration(q, max(theta, 1e-3), snow.hardness))
+              if theta > 0.02 else q / (snow.hardness * 2 * hw))
+    camber_b = float(ski_eff.interp("camber", binding_xi))
+    z0 = hw * math.sin(theta) + camber_b - e0
+    d.qpos[0:3] = (0.0, 0.0, z0)
+    d.qpos[3:7] = _yaw_quat(phi)
+    d.qvel[:] = 0.0
+    mujoco.mj_forward(m, d)
+    m.opt.gravity[:] = (0.0, 0.0, -GRAVITY * math.cos(slope.inclination))
+    if settle and snow is not None and solver.settle_time > 0:
+        ph.set_snow(snow, normal_damping=solver.settle_damping)
+        damping = m.dof_damping.copy()
+        m.dof_damping[:] = damping * solver.settle_joint_damping_factor
+        n = int(round(solver.settle_time / m.opt.timestep))
+        ph.step(n)
+        ph.check_divergence()
+        m.dof_damping[:] = damping
+        ph.set_snow(snow, normal_damping=contact.normal_damping)
+    d.qvel[:] = 0.0
+    d.time = 0.0
+    mujoco.mj_forward(m, d)
+    return ph
+
+
+def launch(ph: SkiPhysics, v0: float):
+    """Start the run: full slope gravity, speed ``v0`` along the frame's x axis, t = 0."""
+    m, d = ph.model, ph.data
+    a = ph.slope.inclination
+    m.opt.gravity[:] = (GRAVITY * math.sin(a), 0.0, -GRAVITY * math.cos(a))
+    xm = d.xmat[ph.frame_id]
+    direction = np.array([xm[0], xm[3], 0.0])
+    direction /= np.linalg.norm(direction)
+    d.qvel[:] = 0.0
+    d.qvel[0:3] = v0 * direction
+    d.time = 0.0
+    mujoco.mj_forward(m, d)
+
+
+class _Recorder:
+    def __init__(self, ph: SkiPhysics, n_max: int):
+        self.ph = ph
+        ns, nx = ph.n_ski, ph.n_sub_per_ski
+        self.n = 0
+        self.time = np.zeros(n_max)
+        self.pos = np.zeros((n_max, 3))
+        self.vel = np.zeros((n_max, 3))
+        self.heading = np.zeros(n_max)
+        self.up = np.zeros((n_max, 3))
+        self.edge = np.zeros((n_max, ns))
+        self.depth = np.zeros((n_max, ns, nx), dtype=np.float32)
+        self.normal = np.zeros((n_max, ns, nx), dtype=np.float32)
+        self.lateral = np.zeros((n_max, ns, nx), dtype=np.float32)
+        self.use = np.zeros((n_max, ns, nx), dtype=np.float32)
+        self.local_edge = np.zeros((n_max, ns, nx), dtype=np.float32)
+
+    def record(self):
+        ph, i = self.ph, self.n
+        d = ph.data
+        self.time[i] = d.time
+        self.pos[i] = d.xipos[ph.frame_id]
+        self.vel[i] = ph.frame_velocity()
+        self.heading[i] = ph.heading()
+        self.up[i] = ph.frame_up()
+        self.edge[i] = ph.edge_angle()
+        self.depth[i] = ph.penetration()
+        self.normal[i] = ph.normal_force()
+        self.lateral[i] = ph.lateral_force()
+        self.use[i] = ph.shear_utilisation()
+        self.local_edge[i] = ph.local_edge_angle()
+        self.n += 1
+
+
+def _progress_bar(progress, total):
+    if progress is None or progress is False:
+        return None
+    if callable(progress) and progress is not True:
+        return progress
+    from tqdm import tqdm
+
+    bar = tqdm(total=round(total, 2), unit="s sim", leave=False,
+               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
+
+    def update(done, _total):
+        bar.n = round(done, 2)
+        bar.refresh()
+        if done >= _total - 1e-9:
+            bar.close()
+
+    return update
+
+
+def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
+                  sledge: Sledge | None = None, solver: DynamicsSolver | None = None,
+                  contact: ContactSettings | None = None, progress=None) -> xr.Dataset:
+    """Simulate the sledge's turn of seed 001 and return its time series.
+
+    Parameters
+    ----------
+    scenario : TurnScenario
+        Edge angle, initial speed, start angle, duration, stiffness scale.
+    ski : Ski
+        The ski (both skis are equal); its EI is scaled by ``scenario.stiffness_scale``.
+    snow : Snow
+        Hardness H, shear strength p*, friction mu0 + mu1 v, unloading f1/f2.
+    slope : Slope
+        Plane slope inclination.
+    sledge : Sledge, optional
+        Frame mass, inertia and geometry (defaults: :class:`Sledge`).
+    solver : DynamicsSolver, optional
+        Time step, integrator, segments, settling, recording.
+    contact : ContactSettings, optional
+        Sub-segments, running surface, unloading rule, regularisations.
+    progress : None, True or callable(done_s, total_s)
+        True shows a tqdm bar.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``time`` [s], ``ski`` ("left", "right"), ``xi`` [m]; track ``x``, ``y`` of the
+        frame's mass centre on the snow plane, velocities, heading, edge angles, per
+        sub-segment penetration, normal and lateral forces, shear utilisation. Attrs: status,
+        wall time, the specs, ski sidecut radius and depth.
+    """
+    sledge = sledge or Sledge()
+    solver = solver or DynamicsSolver()
+    contact = contact or ContactSettings()
+    wall0 = _time.perf_counter()
+    ph = prepare_sledge(scenario, ski, snow, slope, sledge, solver, contact)
+    settle_wall = _time.perf_counter() - wall0
+    launch(ph, scenario.v0)
+    dt = ph.model.opt.timestep
+    per_record = max(1, int(round(solver.record_interval / dt)))
+    n_records = int(math.ceil(scenario.duration / (per_record * dt) - 1e-9))
+    rec = _Recorder(ph, n_records + 1)
+    ph.step(1)            # one step so the kernel outputs describe the launch state
+    rec.record()
+    status, message = STATUS_COMPLETED, ""
+    up0 = ph.frame_up()
+    update = _progress_bar(progress, scenario.duration)
+    kernel_wall = 0.0
+    run0 = _time.perf_counter()
+    try:
+        for _ in range(n_records):
+            steps = per_record
+            while steps > 0:
+                chunk = min(steps, solver.check_interval)
+                ph.step(chunk)
+                steps -= chunk
+                ph.check_divergence()
+            rec.record()
+            if update:
+                update(ph.time, scenario.duration)
+            if ph.time > 0.5 and ph.speed() < STOP_SPEED:
+                status, message = "stopped", f"speed below {STOP_SPEED} m/s at t = {ph.time:.2f} s"
+                break
+            if float(np.dot(ph.frame_up(), up0)) < math.cos(TIP_ANGLE):
+                status, message = "tipped", f"frame tilted > 45 deg at t = {ph.time:.2f} s"
+                break
+    except DivergenceError as exc:
+        status, message = "diverged", str(exc)
+    run_wall = _time.perf_counter() - run0
+    if update and status != STATUS_COMPLETED:
+        update(scenario.duration, scenario.duration)
+    del kernel_wall
+    return _to_dataset(rec, ph, status, message, wall=_time.perf_counter() - wall0,
+                       run_wall=run_wall, settle_wall=settle_wall, snow=snow, contact=contact)
+
+
+def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall, settle_wall,
+                snow, contact) -> xr.Dataset:
+    n = rec.n
+    t = rec.time[:n]
+    ski_names = [c.name.replace("ski", "") for c in ph.layout.chains]
+
+    def var(data, dims, units, long_name):
+        return xr.Variable(dims, data, {"units": units, "long_name": long_name})
+
+    tsx = ("time", "ski", "xi")
+    data_vars = {
+        "x": var(rec.pos[:n, 0], ("time",), "m", "frame mass centre, down the fall line"),
+        "y": var(rec.pos[:n, 1], ("time",), "m", "frame mass centre, across the slope"),
+        "z": var(rec.pos[:n, 2], ("time",), "m", "frame mass centre, height above the snow"),
+        "vx": var(rec.vel[:n, 0], ("time",), "m/s", "frame velocity down the fall line"),
+        "vy": var(rec.vel[:n, 1], ("time",), "m/s", "frame velocity across the slope"),
+        "vz": var(rec.vel[:n, 2], ("time",), "m/s", "frame velocity normal to the snow"),
+        "speed": var(np.linalg.norm(rec.vel[:n], axis=1), ("time",), "m/s", "frame speed"),
+        "heading": var(rec.heading[:n], ("time",), "rad",
+                       "angle of the skis' long axis from the fall line"),
+        "frame_tilt": var(np.arccos(np.clip(rec.up[:n, 2], -1, 1)), ("time",), "rad",
+                          "tilt of the frame's vertical axis from the snow normal"),
+        "edge_angle": var(rec.edge[:n], ("time", "ski"), "rad", "edge angle at the binding"),
+        "penetration": var(rec.depth[:n], tsx, "m", "edge penetration normal to the snow"),
+        "normal_force": var(rec.normal[:n], tsx, "N",
+                            "penetration force of the sub-segment, normal to the snow"),
+        "lateral_force": var(rec.lateral[:n], tsx, "N",
+                             "shear force of the sub-segment in the snow plane, + = rightward"),
+        "shear_utilisation": var(rec.use[:n], tsx, "1",
+                                 "shear force / p* e L (1 = at the shear limit)"),
+        "local_edge_angle": var(rec.local_edge[:n], tsx, "rad",
+                                "edge angle of the running surface at the sub-segment"),
+    }
+    ds = xr.Dataset(data_vars, coords={
+        "time": var(t, ("time",), "s", "time after the launch"),
+        "ski": ("ski", ski_names),
+        "xi": var(ph.xi, ("xi",), "m", "station along the ski from the tail"),
+        "sub_segment_length": var(ph.sub_length, ("xi",), "m", "sub-segment length"),
+    })
+    sc = ph.scenario
+    ds.attrs.update({
+        "skisim_version": __version__,
+        "model": "sledge (seed 001)",
+        "status": status,
+        "status_message": message,
+        "wall_time_s": wall,
+        "run_wall_time_s": run_wall,
+        "settle_wall_time_s": settle_wall,
+        "simulated_s": float(t[-1]) if n else 0.0,
+        "edge_angle_rad": sc.edge_angle,
+        "v0_m_s": sc.v0,
+        "start_angle_rad": sc.start_angle,
+        "stiffness_scale": sc.stiffness_scale,
+        "edges": sc.edges,
+        "turn_direction": "left" if ph.edges_left else "right",
+        "slope_inclination_rad": ph.slope.inclination,
+        "sidecut_radius_m": ph.ski.sidecut_radius,
+        "sidecut_depth_m": ph.ski.sidecut_depth,
+        "tail_contact_xi_m": ph.ski.tail_contact_xi,
+        "shovel_contact_xi_m": ph.ski.shovel_contact_xi,
+        "shear_strength_pa": snow.shear_strength if snow is not None else float("nan"),
+        "hardness_n_m3": snow.hardness if snow is not None else float("nan"),
+        "total_mass_kg": ph.total_mass(),
+        "timestep_s": float(ph.model.opt.timestep),
+        "segments": ph.solver.segments,
+        "sub_segments": contact.sub_segments,
+        "ski_name": ph.ski.name,
+        "sledge": repr(asdict(ph.sledge)),
+        "contact": repr(asdict(contact)),
+    })
+    return ds

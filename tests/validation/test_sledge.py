@@ -1,0 +1,68 @@
+"""The seed-001 sledge: settling, straight running, and carving on very hard, strong snow."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from skisim.analysis import turn_summary
+from skisim.dynamics.model import GRAVITY, demo_ski
+from skisim.dynamics.simulate import launch, prepare_sledge, simulate_turn
+from skisim.specs import Slope, Snow
+from skisim.specs.dynamics import ContactSettings, Sledge, TurnScenario
+
+
+@pytest.fixture(scope="module")
+def ski():
+    return demo_ski()
+
+
+@pytest.mark.parametrize("edge_angle_deg", [0.0, 35.0])
+def test_sledge_settles_to_its_weight_on_level_snow(ski, edge_angle_deg):
+    scenario = TurnScenario(edge_angle=math.radians(edge_angle_deg))
+    ph = prepare_sledge(scenario, ski, Snow(), Slope(0.0), Sledge())
+    weight = ph.total_mass() * GRAVITY
+    # issue 3 sec 5: 0.1 %; measured 2e-5 (35 deg) and 5e-4 (flat) after the default 0.8 s
+    assert abs(ph.total_normal_force() / weight - 1.0) < 1e-3
+    assert np.all(ph.penetration()[:, ph.xi.size // 2] > 0)      # both skis in the snow
+
+
+def test_straight_running_down_the_fall_line(ski):
+    alpha = math.radians(20.0)
+    snow = Snow(mu0=0.07, mu1=0.004)
+    sledge = Sledge(drag_area=0.6)
+    scenario = TurnScenario(edge_angle=0.0, start_angle=0.0, v0=2.0, duration=1.0)
+    ph = prepare_sledge(scenario, ski, snow, Slope(alpha), sledge)
+    launch(ph, scenario.v0)
+    M = ph.total_mass()
+    k = 0.5 * 1.2 * sledge.drag_area
+
+    def rhs(_t, v):
+        mu = snow.mu0 + snow.mu1 * v[0]
+        return [GRAVITY * (math.sin(alpha) - mu * math.cos(alpha)) - k * v[0] ** 2 / M]
+
+    n = int(round(1.0 / ph.model.opt.timestep))
+    ph.step(n)
+    expected = solve_ivp(rhs, (0, ph.time), [scenario.v0], rtol=1e-10, atol=1e-12).y[0, -1]
+    v = ph.frame_velocity()
+    gain = expected - scenario.v0
+    # speed gain within 0.5 % (the frame's pitch/heave transients after the launch)
+    assert abs((np.linalg.norm(v) - scenario.v0) / gain - 1.0) < 5e-3
+    assert abs(v[1]) < 1e-3 * abs(v[0])          # stays on the fall line
+    assert math.isclose(ph.total_normal_force() / (M * GRAVITY * math.cos(alpha)), 1.0,
+                        rel_tol=0.01)
+
+
+def test_very_hard_strong_snow_carves_the_howe_radius(ski):
+    # H 10x and p* 33x the seeds' snow; loading everywhere (the unloading rule unloads the
+    # forebody behind the deeper shovel on hard snow, see docs/theory/sledge.md)
+    snow = Snow(hardness=1e8, shear_strength=1e6, mu0=0.07, mu1=0.0)
+    scenario = TurnScenario(edge_angle=math.radians(35), v0=1.0, duration=3.0)
+    ds = simulate_turn(scenario, ski, snow, Slope(math.radians(15)), Sledge(),
+                       contact=ContactSettings(unloading="none"))
+    s = turn_summary(ds)
+    assert s["status"] == "completed"
+    # issue 3 sec 5: within 5 % of Howe for the model's own penetration (measured 0.15 %)
+    assert abs(s["turn_radius_m"] / s["howe_radius_penetration_m"] - 1) < 0.05
+    assert s["turned_deg"] > 30
