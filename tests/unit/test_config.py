@@ -114,7 +114,7 @@ def test_every_valid_key_is_accepted_by_apply_overrides():
     for key in valid_keys(cfg):
         try:
             apply_overrides(cfg, {key: 1.0})
-        except ConfigError as exc:  # a bad value is fine; an "unknown key" is not
+        except SpecError as exc:  # a bad value is fine; an "unknown key" is not
             assert "unknown key" not in exc.reason, key
 
 
@@ -245,3 +245,31 @@ def test_api_unknown_command_lists_valid_ones():
 
     with pytest.raises(SpecError, match="unknown command; valid: pressure"):
         api.run("nosuch", {})
+
+
+def test_ski_forms_replace_each_other_under_overrides():
+    table = load_config(EXAMPLES / "ski_table.toml")
+    as_preset = apply_overrides(table, {"ski.preset": "carver170"})
+    assert as_preset["ski"]["preset"] == "carver170"
+    assert "table" not in as_preset["ski"] and "name" not in as_preset["ski"]
+    layup = load_config(EXAMPLES / "ski_layup.toml")
+    assert set(apply_overrides(layup, {"ski.preset": "xt165"})["ski"]) == {
+        "preset", "stiffness_scale", "EI_scale", "GJ_scale"}
+    back_to_table = apply_overrides(as_preset, {"ski.table": table["ski"]["table"]})
+    assert "preset" not in back_to_table["ski"]
+    with pytest.raises(ConfigError, match="unknown key"):
+        apply_overrides(table, {"ski.planform.length": 1.6})  # not a key of the table form
+
+
+def test_construction_key_on_a_preset_makes_a_variant():
+    from skisim import api
+
+    cfg = load_config(EXAMPLES / "seed000_pressure.toml")
+    assert "ski.planform.waist_width" in valid_keys(cfg)
+    variant = apply_overrides(cfg, {"ski.planform.waist_width": "70 mm"})
+    assert variant["ski"]["name"] == "xt165-modified"
+    assert variant["ski"]["planform"]["waist_width"] == 0.070
+    assert "preset" not in variant["ski"]
+    # the waist is found on a 2001-point grid between the contact points: 0.1 mm is generous
+    assert api.build_ski(variant).waist_width == pytest.approx(0.070, abs=1e-4)
+    assert api.build_ski(cfg).waist_width == pytest.approx(0.067, abs=1e-4)

@@ -612,6 +612,9 @@ def _section_keys(name: str, section: Mapping | None) -> list[str]:
         keys.append(f"{angle}_deg")
     if name == "ski" and isinstance(section, Mapping):  # construction keys present in the file
         keys.extend(k for k in _flat_keys(section) if k.split(".")[0] not in _SKI_OWN_KEYS)
+        if isinstance(section.get("preset"), str):  # a preset may be changed key by key
+            expanded = _preset_construction(section["preset"]) or {}
+            keys.extend(k for k in _flat_keys(expanded) if k not in ("name", "provenance"))
     return sorted(set(keys), key=keys.index)
 
 
@@ -656,13 +659,16 @@ def _set_dotted(cfg: dict, key: str, value) -> None:
         raise ConfigError(key, value, "unknown section [" + section + "]; valid keys: "
                           + ", ".join(valid_keys(cfg)))
     rel = ".".join(parts[1:])
-    allowed = _section_keys(section, cfg.get(section))
+    if section == "ski":
+        _switch_ski_form(cfg, parts[1])
     construction_ski = section == "ski" and parts[1] not in _SKI_OWN_KEYS and not (
         isinstance(cfg.get("ski"), Mapping)
         and ("preset" in cfg["ski"] or "table" in cfg["ski"]))
-    if rel not in allowed and not construction_ski:
-        raise ConfigError(key, value, "unknown key; valid keys: "
-                          + ", ".join(f"{section}.{k}" for k in allowed))
+    if not construction_ski:
+        allowed = _section_keys(section, cfg.get(section))
+        if rel not in allowed and not any(k.startswith(rel + ".") for k in allowed):
+            raise ConfigError(key, value, "unknown key; valid keys: "
+                              + ", ".join(f"{section}.{k}" for k in allowed))
     node = cfg.setdefault(section, {})
     for part in parts[1:-1]:
         nxt = node.get(part)
@@ -685,9 +691,45 @@ def _set_dotted(cfg: dict, key: str, value) -> None:
                     node.pop(stem, None)
                 else:
                     node.pop(f"{stem}_deg", None)
-    if section == "ski" and len(parts) >= 2 and parts[1] in ("preset", "table"):
-        node = cfg["ski"]
-        node.pop("table" if parts[1] == "preset" else "preset", None)
+
+
+def _switch_ski_form(cfg: dict, head: str) -> None:
+    """The three forms of [ski] exclude each other: an override of ``ski.preset`` replaces a
+    table or construction, one of ``ski.table.*`` replaces a preset or construction, and a
+    construction key on a preset ski first expands the preset into its construction (so
+    ``--set ski.planform.waist_width="70 mm"`` makes a variant of the preset)."""
+    ski = cfg.get("ski")
+    if not isinstance(ski, dict) or head in ("name", "stiffness_scale", "EI_scale", "GJ_scale"):
+        return
+    construction = [k for k in ski if k not in _SKI_OWN_KEYS]
+    if head in ("preset", "table"):  # a new form: the old one and its name go
+        if not ((head == "preset" and "preset" in ski) or (head == "table" and "table" in ski)):
+            ski.pop("name", None)
+        ski.pop("table" if head == "preset" else "preset", None)
+        for k in construction:
+            del ski[k]
+    elif "preset" in ski:
+        expanded = _preset_construction(ski["preset"])
+        if expanded is None:
+            return
+        preset = ski.pop("preset")
+        expanded.setdefault("provenance", "")
+        expanded["provenance"] = (f"preset {preset} changed by overrides; "
+                                  + str(expanded["provenance"]))
+        if "name" not in ski:
+            ski["name"] = f"{preset}-modified"
+        ski.update({k: v for k, v in expanded.items() if k != "name"})
+
+
+def _preset_construction(name: str) -> dict | None:
+    """The construction dict of a packaged ski preset (None if unknown or unavailable)."""
+    try:
+        from skisim.data import SKI_PRESETS, ski_preset_dict
+    except ImportError:
+        return None
+    if name not in SKI_PRESETS:
+        return None
+    return copy.deepcopy(ski_preset_dict(name))
 
 
 def _problem_from_validation(section: str, exc: ValidationError, model) -> ConfigError:
