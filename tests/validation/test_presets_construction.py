@@ -41,6 +41,8 @@ def test_xt165_sidecut_radius_is_seed002s(xt165):
     # outline (shovel 18 mm wider than the tail)
     assert sidecut_sagitta(plan) == pytest.approx(0.0218, abs=1e-4)
     assert xt165.sidecut_depth == pytest.approx(0.02153, abs=2e-5)
+    assert ski_summary(xt165)["sidecut_sagitta_m"] == pytest.approx(sidecut_sagitta(plan),
+                                                                     abs=1e-6)
 
 
 def test_xt165_mass_and_cog_match_design(summary):
@@ -105,8 +107,8 @@ def test_series_plus_fd_matches_the_full_prandtl_solve(xt165):
         coarse, fine = (prandtl_fd_gj(grid.eta_edges[i], grid.zeta_edges[i], grid.G[i], h)
                         for h in (2e-4, 1e-4))
         full.append(fine + (fine - coarse) / 3)       # Richardson, second-order scheme
-    # measured differences <= 0.2 % at these stations (the factor is computed on a 0.4 mm grid
-    # and interpolated along xi)
+    # measured differences <= 0.2 % at these stations (and at all of 41 stations along the
+    # ski): the factor is computed on a 0.4 mm grid at 21 stations and interpolated along xi
     np.testing.assert_allclose(xt165.interp("GJ", xi), full, rtol=3e-3)
 
 

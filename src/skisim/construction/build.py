@@ -51,10 +51,15 @@ def stations(planform: PlanForm, n_stations: int = DEFAULT_STATIONS) -> np.ndarr
 
 def insert_factor_stations(construction: Construction, n_samples: int) -> np.ndarray:
     """Stations where the FD insert factor is sampled: the key points of plan form and core
-    profile plus uniform fill, ``n_samples`` in all (at least the key points). [m]"""
+    profile, three more in each end zone, plus uniform fill, ``n_samples`` in all (at least
+    the key points). [m]"""
     p, c = construction.planform, construction.core
     keys = {0.0, p.tail_contact_xi, p.waist_xi, p.shovel_contact_xi, p.length, c.tail_xi,
             c.plateau_start_xi, c.plateau_end_xi, c.shovel_xi}
+    # the width changes fastest towards the ends (elliptic taper): sample those zones densely
+    for frac in (0.5, 0.75, 0.9):
+        keys.add(p.tail_contact_xi * (1.0 - frac))
+        keys.add(p.shovel_contact_xi + frac * (p.length - p.shovel_contact_xi))
     keys = np.array(sorted(k for k in keys if 0.0 <= k <= p.length))
     n_fill = max(0, int(n_samples) - keys.size)
     fill = np.linspace(0.0, p.length, n_fill + 2)[1:-1]
@@ -217,6 +222,8 @@ def ski_summary(ski: Ski) -> dict:
         ``length_m``, ``contact_length_m``, ``tail_width_m`` / ``shovel_width_m`` (at the
         contact points), ``waist_width_m``, ``sidecut_radius_m`` (circle through the contact
         points and the waist), ``sidecut_depth_m`` (at the waist, :attr:`Ski.sidecut_depth`),
+        ``sidecut_sagitta_m`` (largest distance of the arc from its chord, the s of
+        r = c^2 / (8 s) + s / 2),
         ``mass_kg``, ``cog_xi_m``, ``cog_zeta_m``, ``EI_waist_Nm2``, ``GJ_waist_Nm2``,
         ``EI_min_Nm2``, ``EI_max_Nm2``, ``GJ_min_Nm2``, ``GJ_max_Nm2``, ``inertia_kg_m2``
         (3 x 3 nested list about the CoG, axes xi, eta, zeta), ``name``, ``provenance``.
@@ -234,6 +241,7 @@ def ski_summary(ski: Ski) -> dict:
         "waist_xi_m": float(xw),
         "sidecut_radius_m": float(ski.sidecut_radius),
         "sidecut_depth_m": float(ski.sidecut_depth),
+        "sidecut_sagitta_m": _sagitta(ski),
         "mass_kg": float(mass),
         "cog_xi_m": float(cog[0]),
         "cog_zeta_m": float(cog[2]),
@@ -245,3 +253,13 @@ def ski_summary(ski: Ski) -> dict:
         "GJ_max_Nm2": float(np.max(ski.GJ)),
         "inertia_kg_m2": [[float(v) for v in row] for row in inertia],
     }
+
+
+def _sagitta(ski: Ski) -> float:
+    """Sagitta r - sqrt(r^2 - c^2 / 4) of the sidecut arc through the contact-point edges. [m]"""
+    r = ski.sidecut_radius
+    dh = 0.5 * (ski.width_at(ski.shovel_contact_xi) - ski.width_at(ski.tail_contact_xi))
+    chord = float(np.hypot(ski.contact_length, dh))
+    if not np.isfinite(r) or r < 0.5 * chord:
+        return float("nan")
+    return float(r - np.sqrt(r**2 - 0.25 * chord**2))
