@@ -49,11 +49,22 @@ def test_seed000_example_resolves_to_si_with_presets_by_name():
     assert cfg["ski"]["stiffness_scale"] == 1.0
 
 
-def test_resolved_config_is_json_and_idempotent():
-    cfg = load_config(EXAMPLES / "ski_table.toml")
+@pytest.mark.parametrize("name", ["ski_table.toml", "ski_layup.toml", "seed000_pressure.toml"])
+def test_resolved_config_is_json_and_idempotent(name):
+    cfg = load_config(EXAMPLES / name)
     text = json.dumps(cfg, allow_nan=False)
     assert json.loads(text) == cfg
     assert load_config(cfg) == cfg
+
+
+def test_layup_unit_strings_become_si():
+    ski = load_config(EXAMPLES / "ski_layup.toml")["ski"]
+    assert ski["planform"]["length"] == 1.65  # "165 cm"
+    assert ski["layers"][5]["E"] == 45e9  # "45 GPa"
+    assert ski["layers"][3]["thickness"] == "core"  # a keyword, not a quantity
+    with pytest.raises(ConfigError, match=r"ski.layers\[0\].E = '45 kN': wrong unit"):
+        # the override replaces the whole layer list, so the bad layer is layer 0
+        load_config(EXAMPLES / "ski_layup.toml", ['ski.layers=[{E = "45 kN"}]'])
 
 
 def test_source_dict_is_not_modified():
