@@ -284,3 +284,17 @@ def test_construction_key_on_a_preset_makes_a_variant():
     # the waist is found on a 2001-point grid between the contact points: 0.1 mm is generous
     assert api.build_ski(variant).waist_width == pytest.approx(0.070, abs=1e-4)
     assert api.build_ski(cfg).waist_width == pytest.approx(0.067, abs=1e-4)
+
+
+def test_indexed_layer_keys_for_layup_sweeps():
+    from skisim import api
+
+    cfg = load_config(EXAMPLES / "seed000_pressure.toml")
+    assert "ski.layers[2].thickness" in valid_keys(cfg)
+    thicker = apply_overrides(cfg, {"ski.layers[2].thickness": "1.0 mm",
+                                    "ski.layers[4].thickness": "1.0 mm"})
+    assert thicker["ski"]["layers"][2] == {"material": "titanal", "thickness": 0.001}
+    # thicker titanal skins (0.8 -> 1.0 mm) must stiffen the waist
+    assert api.build_ski(thicker).interp("EI", 0.681) > api.build_ski(cfg).interp("EI", 0.681)
+    with pytest.raises(ConfigError, match=r"ski.layers\[9\] does not exist"):
+        apply_overrides(cfg, {"ski.layers[9].thickness": 0.001})

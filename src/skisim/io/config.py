@@ -63,6 +63,7 @@ from __future__ import annotations
 import copy
 import importlib
 import math
+import re
 import tomllib
 import typing
 from collections.abc import Iterable, Mapping
@@ -619,13 +620,21 @@ def _section_keys(name: str, section: Mapping | None) -> list[str]:
 
 
 def _flat_keys(d: Mapping, prefix: str = "") -> list[str]:
+    """Dotted leaf keys of a nested dict; a list of tables gives ``key`` and ``key[i].sub``."""
     out = []
     for k, v in d.items():
         if isinstance(v, Mapping):
             out.extend(_flat_keys(v, f"{prefix}{k}."))
         else:
             out.append(f"{prefix}{k}")
+            if isinstance(v, list):
+                for i, item in enumerate(v):
+                    if isinstance(item, Mapping):
+                        out.extend(_flat_keys(item, f"{prefix}{k}[{i}]."))
     return out
+
+
+_INDEXED = re.compile(r"^(?P<key>[^\[\]]+)\[(?P<index>\d+)\]$")
 
 
 def valid_keys(cfg: Mapping | None = None) -> list[str]:
@@ -671,6 +680,16 @@ def _set_dotted(cfg: dict, key: str, value) -> None:
                               + ", ".join(f"{section}.{k}" for k in allowed))
     node = cfg.setdefault(section, {})
     for part in parts[1:-1]:
+        indexed = _INDEXED.match(part)
+        if indexed:  # "layers[3]": an existing table of a list of tables
+            items = node.get(indexed["key"])
+            index = int(indexed["index"])
+            if not isinstance(items, list) or index >= len(items) or not isinstance(
+                    items[index], dict):
+                raise ConfigError(key, value, f"{section}.{part} does not exist; valid keys: "
+                                  + ", ".join(valid_keys(cfg)))
+            node = items[index]
+            continue
         nxt = node.get(part)
         if not isinstance(nxt, dict):
             nxt = {}
