@@ -79,7 +79,9 @@ def test_failures_are_listed_in_the_summary(tmp_path, capsys):
 
 
 def test_plot_draws_heat_maps_and_lines(study_dir, capsys):
-    assert main(["plot", str(study_dir), "--json"]) == 0
+    # two metrics keep the test fast; the report test draws every metric
+    assert main(["plot", str(study_dir), "--json", "--metric", "peak_pressure_Pa",
+                 "--metric", "carved_radius_m"]) == 0
     figures = [Path(p) for p in json.loads(capsys.readouterr().out)["figures"]]
     names = {p.name for p in figures}
     assert any(n.startswith("heatmap_load_Fz_snow_k") for n in names)

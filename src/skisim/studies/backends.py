@@ -54,6 +54,13 @@ class SerialBackend:
         pass
 
 
+def _ignore_sigint() -> None:
+    """Worker processes leave Ctrl-C to the main process, which stops the study cleanly."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class ProcessBackend:
     """Run the batches in local worker processes (``ProcessPoolExecutor``).
 
@@ -74,7 +81,8 @@ class ProcessBackend:
         import concurrent.futures as cf
         from concurrent.futures.process import BrokenProcessPool
 
-        self._executor = cf.ProcessPoolExecutor(max_workers=self.workers)
+        self._executor = cf.ProcessPoolExecutor(max_workers=self.workers,
+                                                initializer=_ignore_sigint)
         futures = [self._executor.submit(run_batch, command, batch, case_function)
                    for batch in batches]
         try:

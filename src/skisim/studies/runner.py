@@ -116,6 +116,7 @@ def load_hook(spec: str | Callable | None) -> Callable | None:
 def _progress_bar(total: int, initial: int, name: str, enabled: bool):
     from tqdm.auto import tqdm
 
+    tqdm.monitor_interval = 0  # no monitor thread: worker processes are forked after this
     return tqdm(total=total, initial=initial, desc=name, unit="case", disable=not enabled,
                 dynamic_ncols=True, smoothing=0.1)
 
