@@ -109,3 +109,45 @@ def test_fd_full_section_inserts_add_stiffness():
     gj_plain = prandtl_fd_gj(eta, zeta, plain, 2e-4)
     gj_inserts = prandtl_fd_gj(eta, zeta, with_inserts, 2e-4)
     assert 1.0 < gj_inserts / gj_plain < 1.1
+
+
+def test_series_is_symmetric_in_the_stacking_order_and_linear_in_g():
+    gj = layered_rectangle_gj([WAIST_B], [WAIST_T], [WAIST_G])[0]
+    flipped = layered_rectangle_gj([WAIST_B], [WAIST_T[::-1]], [WAIST_G[::-1]])[0]
+    scaled = layered_rectangle_gj([WAIST_B], [WAIST_T], [3.0 * WAIST_G])[0]
+    # turning the section upside down is a rigid motion; the equation is linear in G
+    assert flipped == pytest.approx(gj, rel=1e-12)
+    assert scaled == pytest.approx(3.0 * gj, rel=1e-12)
+
+
+def test_fd_full_ski_section_converges_at_second_order():
+    """Edges and sidewalls create material corners; the scheme keeps (nearly) second order."""
+    from skisim.construction import section_grid
+    from skisim.data import ski_preset_construction
+
+    c = ski_preset_construction("xt165")
+    grid = section_grid(c, [0.067], [0.0095])
+    gj = [prandtl_fd_gj(grid.eta_edges[0], grid.zeta_edges[0], grid.G[0], h)
+          for h in (4e-4, 2e-4, 1e-4)]
+    order = np.log2((gj[0] - gj[1]) / (gj[1] - gj[2]))
+    # measured 272.37, 272.03, 271.94 N m^2: order 1.9
+    assert 1.6 < order < 2.3
+    assert abs(gj[2] - gj[1]) / gj[2] < 1e-3
+
+
+def test_insert_factor_is_one_when_inserts_match_their_layer():
+    from dataclasses import replace
+
+    from skisim.construction.build import insert_factor
+    from skisim.data import ski_preset_construction
+
+    c = ski_preset_construction("xt165")
+    same = tuple(replace(layer, side_material=layer.material) if layer.side_material else layer
+                 for layer in c.layers)
+    # an insert of the layer's own material changes the grid, not the section; the edge of
+    # the base (2.2 mm) is higher than its layer, so it also replaces glass: keep it flush
+    same = (replace(same[0], side_height=None),) + same[1:]
+    factor = insert_factor(replace(c, layers=same), [0.02, 0.681, 1.495])
+    np.testing.assert_allclose(factor, 1.0, rtol=1e-12)
+    real = insert_factor(c, [0.681])
+    assert real[0] == pytest.approx(1.0463, abs=1e-3)    # documented 4.6 % at the waist

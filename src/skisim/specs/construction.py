@@ -3,13 +3,16 @@
 These frozen dataclasses describe *how a ski is built*. :func:`skisim.construction.build_ski`
 turns a :class:`Construction` into the :class:`~skisim.specs.Ski` tables the solvers use.
 Checks here are cheap and local (positive, finite, ordered); the dotted field names in the
-errors follow the ``[ski]`` config section (``ski.planform.waist_width``, ``ski.layers[3].E``).
+errors follow the ``[ski]`` config section (``ski.planform.waist_width``, ``ski.layers[3].E``):
+every class has a ``field`` attribute, the dotted config name of the object, used only in error
+messages (not compared, not shown in the repr).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from dataclasses import field as _dc_field
 
 from .ski import SpecError
 
@@ -60,7 +63,7 @@ class Material:
     G: float
     rho: float
     name: str = "custom"
-    field: str = "material"
+    field: str = _dc_field(default="material", compare=False, repr=False)
 
     def __post_init__(self):
         for attr in ("E", "G", "rho"):
@@ -100,7 +103,7 @@ class Layer:
     side_material: Material | None = None
     side_width: float = 0.0
     side_height: float | None = None
-    field: str = "layer"
+    field: str = _dc_field(default="layer", compare=False, repr=False)
 
     def __post_init__(self):
         f = self.field
@@ -165,7 +168,7 @@ class PlanForm:
     tail_contact_width: float | None = None
     shovel_contact_width: float | None = None
     sidecut_radius: float | None = None
-    field: str = "planform"
+    field: str = _dc_field(default="planform", compare=False, repr=False)
 
     def __post_init__(self):
         f = self.field
@@ -226,7 +229,7 @@ class CoreProfile:
     tail_xi: float
     shovel_thickness: float
     shovel_xi: float
-    field: str = "core"
+    field: str = _dc_field(default="core", compare=False, repr=False)
 
     def __post_init__(self):
         f = self.field
@@ -263,7 +266,7 @@ class CamberProfile:
     camber_height: float = 0.003
     shovel_rise: float = 0.028
     tail_rise: float = 0.010
-    field: str = "camber"
+    field: str = _dc_field(default="camber", compare=False, repr=False)
 
     def __post_init__(self):
         f = self.field
@@ -293,7 +296,7 @@ class Construction:
     layers: tuple
     name: str = "custom"
     provenance: str = "user supplied construction"
-    field: str = "ski"
+    field: str = _dc_field(default="ski", compare=False, repr=False)
 
     def __post_init__(self):
         layers = tuple(self.layers)
