@@ -57,6 +57,17 @@ def test_custom_materials_and_defaults(layup):
     (lambda d: d["planform"].update(waist_xi=1.6), "ski.planform.waist_xi", "need 0 <="),
     (lambda d: d["planform"].update(tail_contact_width=0.05), "ski.planform.tail_contact_width",
      "must exceed the waist width"),
+    (lambda d: d["planform"].update(tail_end_width=0.11), "ski.planform.tail_end_width",
+     "widest"),
+    (lambda d: (d["planform"].pop("tail_contact_width"), d["planform"].pop(
+        "shovel_contact_width"), d["planform"].update(sidecut_radius=12.5, tip_end_width=0.13)),
+     "ski.planform.tip_end_width", "widest"),
+    (lambda d: (d["planform"].pop("tail_contact_width"), d["planform"].pop(
+        "shovel_contact_width"), d["planform"].update(sidecut_radius=0.7)),
+     "ski.planform.sidecut_radius", "must exceed the distance from waist to contact"),
+    (lambda d: d["planform"].update(tail_contact_width=3.0, shovel_contact_width=3.0,
+                                    tail_end_width=1.0, tip_end_width=1.0),
+     "ski.planform.waist_width", "too tight"),
     (lambda d: d["planform"].update(sidcut_radius=12.5), "ski.planform.sidcut_radius",
      "valid: length"),
     (lambda d: d["core"].update(plateau_thickness=float("nan")), "ski.core.plateau_thickness",

@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 
 from skisim.specs.construction import PlanForm
-from skisim.specs.ski import circle_through_three_points
 
 
 def sidecut_circle(planform: PlanForm) -> tuple[float, float, float]:
@@ -35,20 +34,7 @@ def sidecut_circle(planform: PlanForm) -> tuple[float, float, float]:
     axis) is the waist: xi_c = waist_xi, h_c = waist_width / 2 + r. With contact widths given it
     is the circle through the three edge points (tail contact, waist, shovel contact).
     """
-    p = planform
-    hw = 0.5 * p.waist_width
-    if p.sidecut_radius is not None:
-        return p.waist_xi, hw + p.sidecut_radius, p.sidecut_radius
-    pts = np.array([[p.tail_contact_xi, 0.5 * p.tail_contact_width],
-                    [p.waist_xi, hw],
-                    [p.shovel_contact_xi, 0.5 * p.shovel_contact_width]])
-    radius = circle_through_three_points(pts)
-    # centre: intersection of the perpendicular bisectors (solve the 2x2 linear system)
-    (x1, y1), (x2, y2), (x3, y3) = pts
-    a = np.array([[x2 - x1, y2 - y1], [x3 - x1, y3 - y1]])
-    b = 0.5 * np.array([x2**2 - x1**2 + y2**2 - y1**2, x3**2 - x1**2 + y3**2 - y1**2])
-    xi_c, h_c = np.linalg.solve(a, b)
-    return float(xi_c), float(h_c), float(radius)
+    return planform.circle()
 
 
 def contact_half_widths(planform: PlanForm) -> tuple[float, float]:

@@ -203,6 +203,42 @@ class PlanForm:
                 raise SpecError(f"{f}.sidecut_radius", r,
                                 f"must exceed the distance from waist to contact ({reach:g} m)")
             object.__setattr__(self, "sidecut_radius", r)
+        xi_c, h_c, r = self.circle()
+        if self.sidecut_radius is None and max(self.tail_contact_width,
+                                               self.shovel_contact_width) >= 2.0 * h_c:
+            raise SpecError(f"{f}.waist_width", self.waist_width,
+                            f"the sidecut circle through the contact points and the waist "
+                            f"(radius {r:g} m) is too tight: the edge would be more than a "
+                            "half circle")
+        for end, contact, xi in (("tail_end_width", "tail_contact_width", self.tail_contact_xi),
+                                 ("tip_end_width", "shovel_contact_width",
+                                  self.shovel_contact_xi)):
+            w_contact = 2.0 * (h_c - math.sqrt(r**2 - (xi - xi_c) ** 2))
+            if getattr(self, end) > w_contact * (1 + 1e-12):
+                raise SpecError(f"{f}.{end}", getattr(self, end),
+                                f"must not exceed the {contact} ({w_contact:g} m): the contact "
+                                "points are the widest points")
+
+    def circle(self) -> tuple[float, float, float]:
+        """Centre (xi_c, h_c) and radius of the circular arc of one edge (half-width h). [m]
+
+        With ``sidecut_radius`` the lowest point of the arc is at the waist; otherwise the circle
+        passes through the edge at the tail contact, the waist and the shovel contact.
+        """
+        hw = 0.5 * self.waist_width
+        if self.sidecut_radius is not None:
+            return self.waist_xi, hw + self.sidecut_radius, self.sidecut_radius
+        x1, y1 = self.tail_contact_xi, 0.5 * self.tail_contact_width
+        x2, y2 = self.waist_xi, hw
+        x3, y3 = self.shovel_contact_xi, 0.5 * self.shovel_contact_width
+        # perpendicular bisectors: a11 xc + a12 hc = b1, a21 xc + a22 hc = b2 (Cramer)
+        a11, a12, a21, a22 = x2 - x1, y2 - y1, x3 - x1, y3 - y1
+        b1 = 0.5 * (x2**2 - x1**2 + y2**2 - y1**2)
+        b2 = 0.5 * (x3**2 - x1**2 + y3**2 - y1**2)
+        det = a11 * a22 - a12 * a21
+        xi_c = (b1 * a22 - a12 * b2) / det
+        h_c = (a11 * b2 - a21 * b1) / det
+        return xi_c, h_c, math.hypot(x2 - xi_c, y2 - h_c)
 
 
 @dataclass(frozen=True)
