@@ -172,6 +172,7 @@ def test_table_ski_converts_unit_strings_element_wise():
         ({"ski": {"preset": "xt165", "stiffness_scale": 0}}, "ski.stiffness_scale", "positive"),
         ({"ski": {"preset": "xt165", "layers": []}}, "ski.layers", "unknown key"),
         ({"skii": {}}, "skii", "unknown section"),
+        ({"ski": {"prest": "xt165"}}, "ski.prest", "valid keys: ski.preset, ski.table"),
         ({"title": 3}, "title", "must be a string"),
         (table_ski(xi=[0, 0.2, 0.1, 0.4, 0.5, 0.6, 0.7, 0.8, 1.6]), "ski.table.xi",
          "strictly increasing"),

@@ -473,7 +473,16 @@ def _validate_construction(construction: dict) -> None:
                           "the construction form of [ski] needs "
                           "skisim.construction.construction_from_dict, which is not available; "
                           "use ski.preset or [ski.table]") from None
-    construction_from_dict(construction)
+    try:
+        construction_from_dict(construction)
+    except SpecError as exc:
+        top = exc.field.count(".") == 1 and exc.field.startswith("ski.")
+        if top and exc.reason.startswith("unknown key"):  # e.g. a misspelt "preset"
+            raise ConfigError(exc.field, exc.value, "unknown key; valid keys: "
+                              + ", ".join(f"ski.{k}" for k in _SKI_OWN_KEYS)
+                              + " (or a construction: " + exc.reason.split("valid: ")[-1]
+                              + ")") from None
+        raise
 
 
 # --------------------------------------------------------------------------- [snow]
