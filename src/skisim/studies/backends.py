@@ -123,11 +123,30 @@ class DaskBackend:
             self._client = Client(self._cluster)
         else:
             try:
-                self._client = Client(scheduler, timeout=20)
+                self._client = Client(scheduler, timeout=10)
             except OSError as exc:
                 raise StudyInterrupted(
                     f"cannot reach the dask scheduler at {scheduler}: {exc}") from exc
         self.workers = max(1, sum(self._client.nthreads().values()))
+        self._check_worker_versions()
+
+    def _check_worker_versions(self) -> None:
+        """Refuse workers whose skisim differs from ours (the version is part of the cache key,
+        and results of another version would be stored under this version's keys)."""
+        from skisim import __version__
+
+        try:
+            versions = self._client.run(_skisim_version)
+        except Exception as exc:  # a worker without skisim raises ModuleNotFoundError
+            self.close()
+            raise StudyInterrupted(f"cannot run skisim on the dask workers: {exc}") from exc
+        wrong = {addr: v for addr, v in versions.items() if v != __version__}
+        if wrong:
+            self.close()
+            raise StudyInterrupted(
+                f"dask workers run another skisim version than this client ({__version__}): "
+                + ", ".join(f"{addr}: {v}" for addr, v in sorted(wrong.items()))
+                + "; install the same version on every machine")
 
     def run(self, command: str, batches: list[Batch],
             case_function: Callable | None) -> Iterator[list[dict]]:
@@ -160,6 +179,12 @@ class DaskBackend:
         self._client.close()
         if self._cluster is not None:
             self._cluster.close()
+
+
+def _skisim_version() -> str:
+    import skisim
+
+    return skisim.__version__
 
 
 def make_backend(workers: int | None = None, scheduler: str | None = None):
