@@ -153,8 +153,7 @@ def _progress_bar(progress, total):
                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
 
     def update(done, _total):
-        bar.n = round(done, 2)
-        bar.refresh()
+        bar.update(round(done, 2) - bar.n)       # tqdm throttles the redraws (mininterval)
         if done >= _total - 1e-9:
             bar.close()
 
@@ -277,6 +276,11 @@ def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall,
         "xi": var(ph.xi, ("xi",), "m", "station along the ski from the tail"),
         "sub_segment_length": var(ph.sub_length, ("xi",), "m", "sub-segment length"),
     })
+    ds["bending_stiffness"] = var(ph.ski.interp("EI", ph.xi), ("xi",), "N m^2",
+                                  "bending stiffness EI used (scaled by stiffness_scale)")
+    ds["torsional_stiffness"] = var(ph.ski.interp("GJ", ph.xi), ("xi",), "N m^2",
+                                    "torsional stiffness GJ")
+    ds["half_width"] = var(ph.ski.width_at(ph.xi) / 2, ("xi",), "m", "half width w")
     sc = ph.scenario
     ds.attrs.update({
         "skisim_version": __version__,
@@ -305,6 +309,7 @@ def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall,
         "segments": ph.solver.segments,
         "sub_segments": contact.sub_segments,
         "ski_name": ph.ski.name,
+        "ski_length_m": ph.ski.length,
         "sledge": repr(asdict(ph.sledge)),
         "contact": repr(asdict(contact)),
     })

@@ -155,7 +155,10 @@ class ContactSettings:
     friction_regularisation_velocity : float
         v_f of F_f = mu F_p v_t / sqrt(v_t^2 + v_f^2). [m/s]
     normal_damping : float
-        c of the rate term F_p = H V f max(0, 1 + c de/dt); 0 = the seeds' rate-free law. [s/m]
+        c of the rate term F_p = H V f max(0, 1 + c de/dt) (Hunt-Crossley form); 0 = the
+        seeds' rate-free law. Default 3 s/m: about a quarter of critical damping of the
+        sledge's heave on seed snow; it removes the undamped 8 Hz heave/pitch oscillation
+        and leaves steady carving untouched (de/dt = 0 there). See docs/theory/sledge.md. [s/m]
     air_density : float
         rho of the air drag. [kg/m^3]
     """
@@ -165,7 +168,7 @@ class ContactSettings:
     unloading: str = "seed002"
     shear_regularisation_velocity: float = 0.02
     friction_regularisation_velocity: float = 0.01
-    normal_damping: float = 0.0
+    normal_damping: float = 3.0
     air_density: float = 1.2
 
     def __post_init__(self):

@@ -1,0 +1,80 @@
+"""``skisim turn CONFIG``: the seed-001 sledge's turn at a constant edge angle."""
+
+from __future__ import annotations
+
+from . import _common
+
+_ROWS = (
+    ("status", "status", None, ""),
+    ("turn_radius_m", "turn radius (quarter-circle fit)", 1.0, "m"),
+    ("turned_deg", "turned within the fit", 1.0, "deg"),
+    ("howe_radius_m", "Howe radius r_s cos(theta)", 1.0, "m"),
+    ("howe_radius_4mm_m", "Howe radius, 4 mm penetration", 1.0, "m"),
+    ("mean_penetration_m", "mean edge penetration", 1e3, "mm"),
+    ("howe_radius_penetration_m", "Howe radius at that penetration", 1.0, "m"),
+    ("max_penetration_m", "max penetration", 1e3, "mm"),
+    ("shear_limited_fraction", "loaded edge at the shear limit", 100.0, "%"),
+    ("mean_slip_angle_deg", "mean slip angle", 1.0, "deg"),
+    ("inner_lift_off_fraction", "inner ski lifted (time share)", 100.0, "%"),
+    ("final_speed_m_s", "final speed", 1.0, "m/s"),
+    ("simulated_s", "simulated", 1.0, "s"),
+    ("wall_time_s", "wall time", 1.0, "s"),
+    ("wall_per_simulated", "wall s per simulated s", 1.0, ""),
+)
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "turn", help="simulate the sledge's carved/skidded turn (seed 001)",
+        description="Simulate the seed-001 ski sledge on MuJoCo: two segmented skis at a fixed "
+                    "edge angle on a plane slope with the hypoplastic snow contact. --out DIR "
+                    "writes turn.nc, summary.json, track.png (Fig. 3), forces.png (Fig. 4) and "
+                    "stiffness.png (Fig. 2).")
+    _common.add_common_options(parser)
+    return parser
+
+
+def turn_rows(summary: dict) -> list[tuple[str, str]]:
+    rows = []
+    for key, label, factor, unit in _ROWS:
+        value = summary.get(key)
+        if value is None:
+            continue
+        text = str(value) if factor is None else _common.format_value(value * factor)
+        rows.append((label, f"{text} {unit}".rstrip()))
+    return rows
+
+
+def write_turn_results(summary: dict, ds, out) -> list:
+    """turn.nc, summary.json and the three figures into ``out``; returns the paths."""
+    from skisim.io.results import write_json, write_netcdf
+    from skisim.plots.turn import plot_force_maps, plot_stiffness, plot_track
+
+    out = _common.out_dir(out)
+    return [
+        write_netcdf(ds, out / "turn.nc"),
+        write_json(summary, out / "summary.json"),
+        plot_track(ds, summary, out / "track.png"),
+        plot_force_maps(ds, out / "forces.png"),
+        plot_stiffness(ds, out / "stiffness.png"),
+    ]
+
+
+def run(args) -> int:
+    import json
+
+    from skisim.dynamics.run import run_turn_config
+
+    cfg = _common.config_from_args(args, command="turn")
+    duration = cfg.get("scenario", {}).get("duration", 7.5)
+    summary, ds = run_turn_config(cfg, progress=True if duration > 2.0 else None)
+    ds.attrs["config"] = json.dumps(cfg, sort_keys=True)
+    ds.attrs["command"] = "turn"
+    paths = write_turn_results(summary, ds, args.out) if args.out is not None else []
+    if args.json:
+        _common.emit_json(summary)
+    else:
+        _common.print_table(turn_rows(summary), title="Sledge turn (seed 001)")
+        for path in paths:
+            print(f"  wrote {path}")
+    return 0

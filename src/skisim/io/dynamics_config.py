@@ -1,0 +1,103 @@
+"""Config sections of the dynamics (``skisim turn`` / ``skisim model``).
+
+``[slope]``, ``[sledge]``, ``[scenario]``, ``[contact]`` (contact-law choices) and ``[dynamics]``
+(numerical settings of the dynamics solver). Imported on demand by :mod:`skisim.io.config`
+(it is listed in ``SECTION_MODULES``). Defaults are those of the specs in
+:mod:`skisim.specs.dynamics`; the resolved config holds SI numbers and radians.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from .config import ConfigSection, FieldProblem, Quantity, register_section
+
+__all__ = ["SlopeSection", "SledgeSection", "ScenarioSection", "ContactSection",
+           "DynamicsSection"]
+
+_TURN = ("turn", "model")
+
+
+class SlopeSection(ConfigSection):
+    """``[slope]``: a plane slope. Default 15 deg (seed 002's slope; seed 001 gives none)."""
+
+    inclination: Quantity("angle", lower=0.0, upper=math.pi / 2, upper_open=True,
+                          hint="the slope's angle to the horizontal") = math.radians(15.0)
+
+    def resolve(self) -> dict:
+        return self.model_dump()
+
+
+class SledgeSection(ConfigSection):
+    """``[sledge]``: the seed-001 sledge frame (defaults: :class:`skisim.specs.dynamics.Sledge`)."""
+
+    mass: Quantity("mass", positive=True) = None
+    drag_area: Quantity("area", nonnegative=True, hint="C_d A") = None
+    com_height: Quantity("length", positive=True) = None
+    com_offset: Quantity("length", hint="along the skis from the bindings, + = forward") = None
+    track_width: Quantity("length", positive=True) = None
+    binding_xi: Quantity("length", positive=True) = None
+    inertia: list[float] | None = None
+
+    def resolve(self) -> dict:
+        out = self.resolved()
+        if self.inertia is not None:
+            if len(self.inertia) != 3 or any(not (v > 0) for v in self.inertia):
+                raise FieldProblem("inertia", self.inertia,
+                                   "needs three positive principal moments [kg m^2]")
+        return out
+
+
+class ScenarioSection(ConfigSection):
+    """``[scenario]``: the turn (defaults: :class:`skisim.specs.dynamics.TurnScenario`)."""
+
+    model: Literal["sledge"] = "sledge"
+    edge_angle: Quantity("angle", lower=0.0, upper=math.pi / 2, upper_open=True) = \
+        math.radians(35.0)
+    v0: Quantity("speed", nonnegative=True) = 1.0
+    start_angle: Quantity("angle", lower=-math.pi, upper=math.pi, upper_open=True,
+                          hint="0 = skis down the fall line") = math.radians(39.0)
+    duration: Quantity("time", positive=True) = 7.5
+    stiffness_scale: Quantity("dimensionless", positive=True,
+                              hint="factor on EI: soft 0.5, real 1, stiff 2") = 1.0
+    edges: Literal["uphill", "downhill"] = "uphill"
+
+    def resolve(self) -> dict:
+        return self.model_dump()
+
+
+class ContactSection(ConfigSection):
+    """``[contact]``: choices of the snow-contact law
+    (defaults: :class:`skisim.specs.dynamics.ContactSettings`)."""
+
+    sub_segments: int | None = None
+    running_surface: Literal["smooth", "flat"] | None = None
+    unloading: Literal["seed002", "seed001", "none"] | None = None
+    shear_regularisation_velocity: Quantity("speed", positive=True) = None
+    friction_regularisation_velocity: Quantity("speed", positive=True) = None
+    normal_damping: Quantity("slowness", nonnegative=True) = None
+    air_density: Quantity("density", nonnegative=True) = None
+
+
+class DynamicsSection(ConfigSection):
+    """``[dynamics]``: numerical settings
+    (defaults: :class:`skisim.specs.dynamics.DynamicsSolver`)."""
+
+    timestep: Quantity("time", positive=True) = None
+    integrator: Literal["implicitfast", "implicit", "euler"] | None = None
+    segments: int | None = None
+    segment_layout: Literal["equal", "shovel"] | None = None
+    joint_damping_ratio: Quantity("time", nonnegative=True) = None
+    settle_time: Quantity("time", nonnegative=True) = None
+    settle_damping: Quantity("slowness", nonnegative=True) = None
+    settle_joint_damping_factor: Quantity("dimensionless", nonnegative=True) = None
+    record_interval: Quantity("time", positive=True) = None
+    kernel: Literal["numba", "numpy"] | None = None
+
+
+register_section("slope", SlopeSection, commands=_TURN, fill_default=True)
+register_section("sledge", SledgeSection, commands=_TURN, fill_default=True)
+register_section("scenario", ScenarioSection, commands=_TURN, fill_default=True)
+register_section("contact", ContactSection, commands=_TURN, fill_default=True)
+register_section("dynamics", DynamicsSection, commands=_TURN, fill_default=True)

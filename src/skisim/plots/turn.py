@@ -1,0 +1,113 @@
+"""Figures of a sledge turn (seed 001): track with the fitted circle (Fig. 3), force
+distributions along the running surface over time (Fig. 4), EI distributions (Fig. 2).
+
+Plot functions draw results; the fitted circle comes from :func:`skisim.analysis.turn_summary`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import figure_module
+
+__all__ = ["plot_track", "plot_force_maps", "plot_stiffness"]
+
+
+def _finish(fig, path, plt):
+    if path is None:
+        return fig
+    path = Path(path)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def plot_track(ds, summary: dict, path=None):
+    """Track of the frame's mass centre on the slope with the fitted circle (seed 001 Fig. 3).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Result of :func:`skisim.dynamics.simulate_turn`.
+    summary : dict
+        :func:`skisim.analysis.turn_summary` of ``ds`` (circle centre and radius).
+    path : path-like, optional
+        Where to save; None returns the figure.
+    """
+    plt = figure_module()
+    fig, ax = plt.subplots(figsize=(6, 6))
+    x, y = ds["x"].values, ds["y"].values
+    ax.plot(y, x, color="k", lw=1.5, label="track (frame mass centre)")
+    t0, t1 = summary.get("fit_start_s"), summary.get("fit_end_s")
+    if t0 is not None:
+        sel = (ds["time"].values >= t0) & (ds["time"].values <= t1)
+        ax.plot(y[sel], x[sel], color="tab:orange", lw=3, alpha=0.5, label="fitted part")
+    r = summary.get("turn_radius_m")
+    if r and np.isfinite(r):
+        phi = np.linspace(0, 2 * np.pi, 400)
+        ax.plot(summary["turn_centre_y_m"] + r * np.sin(phi),
+                summary["turn_centre_x_m"] + r * np.cos(phi), "--", color="tab:blue", lw=1,
+                label=f"least-squares circle r = {r:.2f} m")
+    marks = np.arange(0, ds["time"].values[-1] + 1e-9, 1.0)
+    idx = np.searchsorted(ds["time"].values, marks).clip(0, x.size - 1)
+    ax.plot(y[idx], x[idx], "o", ms=3, color="k")
+    ax.set_xlabel("y across the slope [m]")
+    ax.set_ylabel("x down the fall line [m]")
+    ax.invert_yaxis()
+    ax.set_aspect("equal", adjustable="datalim")
+    theta = np.degrees(ds.attrs["edge_angle_rad"])
+    ax.set_title(f"Track: theta = {theta:.0f} deg, v0 = {ds.attrs['v0_m_s']:g} m/s, "
+                 f"EI x{ds.attrs['stiffness_scale']:g} ({ds.attrs['status']})", fontsize=9)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return _finish(fig, path, plt)
+
+
+def plot_force_maps(ds, path=None):
+    """Normal and lateral force per unit length along the running surface over time, one row
+    per ski, shear-limited regions outlined (seed 001 Fig. 4; tip at the top as in the seed)."""
+    plt = figure_module()
+    skis = list(ds["ski"].values)
+    fig, axes = plt.subplots(len(skis), 2, figsize=(10, 3.2 * len(skis)), squeeze=False,
+                             sharex=True)
+    t = ds["time"].values
+    s_from_tip = ds.attrs.get("ski_length_m", float(ds["xi"].values[-1])) - ds["xi"].values
+    L = ds["sub_segment_length"].values
+    for row, ski in enumerate(skis):
+        normal = ds["normal_force"].sel(ski=ski).values / L
+        lateral = np.abs(ds["lateral_force"].sel(ski=ski).values) / L
+        limited = ds["shear_utilisation"].sel(ski=ski).values >= 0.999
+        for col, (data, label) in enumerate(((normal, "normal force [N/m]"),
+                                             (lateral, "lateral force [N/m]"))):
+            ax = axes[row, col]
+            mesh = ax.pcolormesh(t, s_from_tip, data.T, shading="auto", cmap="viridis")
+            fig.colorbar(mesh, ax=ax, label=label)
+            if col == 1 and limited.any():
+                ax.contour(t, s_from_tip, limited.T.astype(float), levels=[0.5], colors="w",
+                           linewidths=0.6)
+            ax.set_ylabel(f"{ski} ski: s from tip [m]")
+            ax.invert_yaxis()
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    axes[0, 1].set_title("lateral (white: shear limit p* e reached)", fontsize=9)
+    axes[0, 0].set_title("normal to the snow surface", fontsize=9)
+    fig.tight_layout()
+    return _finish(fig, path, plt)
+
+
+def plot_stiffness(ds, path=None, scales=(0.5, 1.0, 2.0)):
+    """EI distributions of the soft, real and stiff ski (seed 001 Fig. 2)."""
+    plt = figure_module()
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    xi = ds["xi"].values
+    real = ds["bending_stiffness"].values / float(ds.attrs["stiffness_scale"])
+    for scale, name in zip(scales, ("soft", "real", "stiff"), strict=False):
+        ax.plot(xi, real * scale, label=f"{name} (x{scale:g})")
+    ax.set_xlabel("xi from the tail [m]")
+    ax.set_ylabel("EI [N m^2]")
+    ax.legend()
+    ax.set_title(f"Bending stiffness of {ds.attrs.get('ski_name', 'the ski')}", fontsize=9)
+    fig.tight_layout()
+    return _finish(fig, path, plt)
