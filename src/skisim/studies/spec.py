@@ -214,6 +214,12 @@ def resolve_cases(study: Study, resolver: Callable[[str | dict, dict], dict] | N
     SpecError
         For the first case whose config is invalid; the reason says which case.
     """
+    if resolver is None:
+        from skisim.io.config import valid_keys
+
+        # registers every config section (load_config checks override keys against the
+        # registered sections before it imports the dynamics' [scenario], [slope], ...)
+        valid_keys()
     configs = []
     for index, overrides in enumerate(study.cases):
         try:
