@@ -46,7 +46,7 @@ def test_xt165_sidecut_radius_is_seed002s(xt165):
 
 
 def test_xt165_mass_and_cog_match_design(summary):
-    # DESIGN.md: 1.93 kg, CoG 0.85 m from the tail; measured 1.934 kg, 0.8499 m. 1 %: the
+    # DESIGN.md: 1.93 kg, CoG 0.85 m from the tail; measured 1.938 kg, 0.8486 m. 1 %: the
     # figures are given to 3 and 2 digits
     assert summary["mass_kg"] == pytest.approx(1.93, rel=1e-2)
     assert summary["cog_xi_m"] == pytest.approx(0.85, rel=1e-2)
@@ -66,12 +66,14 @@ def test_xt165_contact_region_stiffness(xt165):
     shovel = (xt165.interp("EI", xt165.shovel_contact_xi),
               xt165.interp("GJ", xt165.shovel_contact_xi))
     # DESIGN.md: EI 40-55, GJ 30-48 N m^2 near the contact points. Measured: tail contact
-    # EI 39.3, GJ 32.3; shovel contact EI 53.2, GJ 46.8. The tail's EI lies 1.7 % below the
-    # range (its section is 6.6 mm thick and 102 mm wide); allow the range +-3 % ("a few %")
+    # EI 40.0, GJ 32.9; shovel contact EI 53.2, GJ 46.8. The tail contact sits at the lower
+    # end of the EI range (its section is 6.6 mm thick and 102 mm wide; with the core's 1.2 mm
+    # reached at the tail contact instead of the tail end it would be 39.3): allow the range
+    # +-3 % ("a few %")
     for EI, GJ in (tail, shovel):
         assert 0.97 * 40 <= EI <= 1.03 * 55
         assert 0.97 * 30 <= GJ <= 1.03 * 48
-    assert tail[0] == pytest.approx(39.3, rel=5e-3)
+    assert tail[0] == pytest.approx(40.0, rel=5e-3)     # our documented value
 
 
 def test_one_titanal_variant_ratios(summary):

@@ -22,7 +22,7 @@ Schema (all values SI, already converted from unit strings by the config layer):
     plateau_start_xi = 0.55              # [m]
     plateau_end_xi = 0.95                # [m]
     tail_thickness = 0.0012              # [m] reached at tail_xi, constant behind it
-    tail_xi = 0.020                      # [m]
+    tail_xi = 0.0                        # [m] (xt165: the tail end)
     shovel_thickness = 0.0015            # [m] reached at shovel_xi, constant ahead of it
     shovel_xi = 1.495                    # [m]
 
