@@ -199,3 +199,25 @@ def test_duplicate_configs_are_computed_once(tmp_path):
     result = run(dup, tmp_path / "out")
     assert result.dataset.sizes["case"] == 3
     assert sorted(calls(counter)) == [1000.0, 1100.0]
+
+
+def test_dynamics_axes_resolve_in_a_fresh_process(tmp_path):
+    # in a new interpreter the [scenario] section is not registered until the config loader
+    # imports the dynamics' section module; the study must resolve such axes all the same
+    import subprocess
+    import sys
+
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    study = tmp_path / "turns.toml"
+    study.write_text(f'command = "turn"\nbase = "{examples / "seed001_sledge.toml"}"\n'
+                     '[axes]\n"scenario.edge_angle" = ["15 deg", "55 deg"]\n'
+                     '"slope.inclination" = ["10 deg", "20 deg"]\n')
+    code = ("import json, sys; from skisim.studies.spec import load_study, resolve_cases; "
+            f"cfgs = resolve_cases(load_study({str(study)!r})); "
+            "print(json.dumps([c['scenario']['edge_angle'] for c in cfgs]))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    angles = json.loads(done.stdout)
+    assert angles == pytest.approx([0.2617993877991494] * 2 + [0.9599310885968813] * 2,
+                                   rel=1e-12)  # 15 and 55 deg in radians, to rounding
