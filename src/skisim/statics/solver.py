@@ -42,7 +42,8 @@ class PressureSolver:
     max_iterations : int
         Newton iterations before giving up.
     n_eta : int
-        Points across the width of the output grid.
+        Points across the width of the output grid (241: 0.5 mm on a 120 mm ski, enough to
+        show the few-mm contact strip on hard snow).
     output_per_element : int
         Output stations per element along the ski.
     """
@@ -51,7 +52,7 @@ class PressureSolver:
     n_contact_points: int = 4
     tolerance: float = 1e-10
     max_iterations: int = 60
-    n_eta: int = 61
+    n_eta: int = 241
     output_per_element: int = 4
 
     def __post_init__(self):
