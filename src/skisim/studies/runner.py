@@ -109,8 +109,18 @@ def load_hook(spec: str | Callable | None) -> Callable | None:
     """A post-processing hook from ``"package.module:function"`` (or a callable)."""
     if spec is None or callable(spec):
         return spec
+    from skisim.specs import SpecError
+
     module_name, _, function_name = spec.partition(":")
-    return getattr(importlib.import_module(module_name), function_name)
+    try:
+        hook = getattr(importlib.import_module(module_name), function_name)
+    except ModuleNotFoundError as exc:
+        raise SpecError("postprocess", spec, f"no module {exc.name!r}") from None
+    except AttributeError:
+        raise SpecError("postprocess", spec, f"{module_name} has no {function_name!r}") from None
+    if not callable(hook):
+        raise SpecError("postprocess", spec, "is not a function")
+    return hook
 
 
 def _progress_bar(total: int, initial: int, name: str, enabled: bool):
