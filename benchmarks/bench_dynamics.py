@@ -1,0 +1,91 @@
+"""Speed of the dynamics: wall seconds per simulated second of the two-ski sledge, the split
+between MuJoCo and the snow kernel, the numpy reference kernel, and (with --study) the wall time
+of the 18-case seed-001 Table 1 study.
+
+    /work/venv/bin/python benchmarks/bench_dynamics.py [--study] [--workers 2]
+
+Prints figures only; nothing is asserted. Timings are the best of several repeats (the machine
+is shared).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import tempfile
+import time
+
+
+def _best(func, n, repeats=5):
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            func()
+        best = min(best, (time.perf_counter() - t0) / n)
+    return best
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--study", action="store_true", help="also time the 18-case study")
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+
+    import mujoco
+
+    from skisim.data import ski_preset
+    from skisim.dynamics.simulate import launch, prepare_sledge, simulate_turn
+    from skisim.specs import Slope, Snow
+    from skisim.specs.dynamics import DynamicsSolver, Sledge, TurnScenario
+
+    ski = ski_preset("carver170")
+    snow = Snow(hardness=1e7, shear_strength=3e4, mu0=0.07, mu1=0.0)
+    slope = Slope(math.radians(15))
+    scenario = TurnScenario()
+    solver = DynamicsSolver()
+    ph = prepare_sledge(scenario, ski, snow, slope, Sledge(), solver)
+    launch(ph, 1.0)
+    ph.step(500)
+    m, d = ph.model, ph.data
+    print(f"sledge: {m.nv} DOF, {ph.sub_int.shape[0]} contact sub-segments, "
+          f"dt = {m.opt.timestep:g} s, integrator {solver.integrator}")
+    kernel = ph._kernel
+    args_k = (d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, ph.body_rootid, ph.sub_int,
+              ph.sub_float, ph.ski_start, ph.params, d.xfrc_applied, ph.out, ph.scratch)
+    t_kernel = _best(lambda: kernel(*args_k), 2000)
+    t_engine = _best(lambda: (mujoco.mj_step1(m, d), mujoco.mj_step2(m, d)), 2000)
+    t_step = _best(lambda: ph.step(1), 2000)
+    print(f"per step: engine (mj_step1 + mj_step2) {t_engine * 1e6:6.1f} us, "
+          f"numba kernel {t_kernel * 1e6:6.1f} us, full step {t_step * 1e6:6.1f} us")
+    ph_np = prepare_sledge(scenario, ski, snow, slope, Sledge(),
+                           DynamicsSolver(kernel="numpy"), settle=False)
+    launch(ph_np, 1.0)
+    t_np = _best(lambda: ph_np.step(1), 300, repeats=3)
+    print(f"numpy reference kernel: full step {t_np * 1e6:6.1f} us "
+          f"({t_np / t_step:.1f}x the numba step)")
+    print(f"=> {t_step / m.opt.timestep:.3f} s wall per s simulated (engine + kernel only)")
+
+    ds = simulate_turn(TurnScenario(duration=7.5), ski, snow, slope, Sledge(), solver)
+    sim = ds.attrs["simulated_s"]
+    print(f"simulate_turn (35 deg, v0 = 1 m/s, carver170): {sim:.2f} s simulated "
+          f"(status {ds.attrs['status']}), run {ds.attrs['run_wall_time_s']:.2f} s wall "
+          f"= {ds.attrs['run_wall_time_s'] / sim:.3f} s wall per s simulated "
+          f"({sim / ds.attrs['run_wall_time_s']:.1f}x real time); settling "
+          f"{ds.attrs['settle_wall_time_s']:.2f} s; total {ds.attrs['wall_time_s']:.2f} s")
+
+    if args.study:
+        import subprocess
+        import sys
+
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "skisim.cli", "study", "seed001-table1",
+                            "--out", out, "--workers", str(args.workers), "--no-progress"],
+                           check=True, stdout=subprocess.DEVNULL)
+            print(f"seed001-table1 study (18 cases, {args.workers} workers): "
+                  f"{time.perf_counter() - t0:.1f} s wall")
+
+
+if __name__ == "__main__":
+    main()
