@@ -27,7 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .backends import StudyInterrupted, make_backend
+from .backends import SerialBackend, StudyInterrupted, make_backend
 from .cache import atomic_write_text, case_key, read_record, write_record
 from .results import assemble_dataset, write_csv, write_netcdf
 from .spec import Study, resolve_cases
@@ -198,8 +198,8 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
     n_cached = len(records)
 
     if backend is None:
-        backend = make_backend(0 if not todo and not scheduler else workers,
-                               scheduler if todo else None)
+        # nothing to compute: no worker processes, no cluster connection
+        backend = make_backend(workers, scheduler) if todo else SerialBackend()
     size = choose_batch_size(study.command, len(todo), backend.workers,
                              batch_size or study.batch_size)
     items = list(todo.items())
@@ -220,8 +220,6 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
             bar.update(len(batch_records))
             bar.set_postfix(failed=n_failed)
     except (KeyboardInterrupt, StudyInterrupted) as exc:
-        bar.close()
-        backend.close()
         remaining = n_unique - len(records)
         message = (f"study {study.name!r} interrupted: {len(records)} of {n_unique} cases "
                    f"done, {remaining} left; run the same command again to resume")
@@ -230,7 +228,7 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
         raise StudyInterrupted(f"{exc}\n{message}") from exc
     finally:
         bar.close()
-    backend.close()
+        backend.close()  # also on any other error: no worker processes left behind
 
     dataset = assemble_dataset(study, configs, keys, records, __version__)
     files = {"study.nc": write_netcdf(dataset, out / "study.nc"),
