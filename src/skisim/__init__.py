@@ -4,8 +4,8 @@ The public API is loaded lazily so that ``import skisim`` stays cheap:
 
 >>> import skisim
 >>> ski = skisim.ski_preset("xt165")                       # doctest: +SKIP
->>> ds = skisim.solve_pressure(ski, skisim.snow_preset("hard"),
-...                            skisim.StaticLoad(Fz=2000, edge_angle=1.012, My=20))  # doctest: +SKIP
+>>> load = skisim.StaticLoad(Fz=2000, edge_angle=1.012, My=20)      # doctest: +SKIP
+>>> ds = skisim.solve_pressure(ski, skisim.snow_preset("hard"), load)  # doctest: +SKIP
 """
 
 from __future__ import annotations

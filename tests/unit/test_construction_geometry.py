@@ -72,7 +72,10 @@ def test_ski_tables_agree_with_planform_geometry(xt165, n_stations):
     # the waist search lands within 1 mm of the minimum where the width is flat, which moves
     # the radius by < 1e-4 relative
     assert ski.sidecut_radius == pytest.approx(sidecut_radius(p), rel=1e-4)
-    assert ski.sidecut_depth == pytest.approx(sidecut_depth(p), abs=2e-6)
+    # Ski.sidecut_depth is the sagitta (largest distance inside the chord), taken from the
+    # linearly interpolated width table: 41 stations leave ~1e-5 m of chord error
+    assert ski.sidecut_depth == pytest.approx(sidecut_sagitta(p), abs=3e-5)
+    assert sidecut_depth(p) < ski.sidecut_depth  # the waist is not the deepest point
 
 
 def test_stations_include_key_points_and_are_increasing(xt165):

@@ -37,10 +37,9 @@ def test_xt165_sidecut_radius_is_seed002s(xt165):
     assert xt165.sidecut_radius == pytest.approx(12.5, rel=5e-3)
     assert xt165.contact_length == pytest.approx(1.475, abs=1e-12)
     # DESIGN.md's "sidecut depth 21.8 mm" is the sagitta of the arc (largest distance from the
-    # chord); Ski.sidecut_depth measures at the waist: 21.53 mm for this slightly asymmetric
-    # outline (shovel 18 mm wider than the tail)
+    # chord), and so is Ski.sidecut_depth (from the width table: 2e-5 m of interpolation)
     assert sidecut_sagitta(plan) == pytest.approx(0.0218, abs=1e-4)
-    assert xt165.sidecut_depth == pytest.approx(0.02153, abs=2e-5)
+    assert xt165.sidecut_depth == pytest.approx(sidecut_sagitta(plan), abs=2e-5)
     assert ski_summary(xt165)["sidecut_sagitta_m"] == pytest.approx(sidecut_sagitta(plan),
                                                                      abs=1e-6)
 

@@ -106,8 +106,8 @@ def sidecut_radius(planform: PlanForm) -> float:
 
 def sidecut_depth(planform: PlanForm) -> float:
     """Sidecut depth at the waist: the chord through the contact-point edges minus the waist
-    half-width, measured across the ski at ``waist_xi`` (the definition of
-    :attr:`skisim.specs.Ski.sidecut_depth`). [m]"""
+    half-width, measured across the ski at ``waist_xi``; :attr:`skisim.specs.Ski.sidecut_depth`
+    is the sagitta instead (:func:`sidecut_sagitta`), the s of Howe's formula. [m]"""
     p = planform
     ht, hs = contact_half_widths(p)
     frac = (p.waist_xi - p.tail_contact_xi) / contact_length(p)

@@ -159,14 +159,16 @@ class Ski:
 
     @property
     def sidecut_depth(self) -> float:
-        """Depth of the sidecut of one edge: distance of the waist edge from the chord through
-        the contact-point edges. [m]"""
+        """Depth of the sidecut of one edge: the largest distance of the edge inside the chord
+        through the edge at the two contact points (the sagitta; for a circular sidecut of radius
+        r_s and chord c, s = r_s - sqrt(r_s^2 - c^2 / 4) ~ c^2 / (8 r_s)). [m]"""
         w_t = self.width_at(self.tail_contact_xi) / 2
         w_s = self.width_at(self.shovel_contact_xi) / 2
-        xw = self.waist_xi
-        frac = (xw - self.tail_contact_xi) / self.contact_length
-        chord_half = w_t + frac * (w_s - w_t)
-        return float(chord_half - self.waist_width / 2)
+        fine = np.linspace(self.tail_contact_xi, self.shovel_contact_xi, 2001)
+        chord = w_t + (fine - self.tail_contact_xi) / self.contact_length * (w_s - w_t)
+        slope = (w_s - w_t) / self.contact_length
+        gap = (chord - self.width_at(fine) / 2) / np.sqrt(1 + slope**2)
+        return float(np.max(gap))
 
     @property
     def sidecut_radius(self) -> float:
@@ -213,7 +215,8 @@ class Ski:
             mass_per_length=self.mass_per_length, thickness=self.thickness, camber=self.camber,
             centroid_height=self.centroid_height, tail_contact_xi=self.tail_contact_xi,
             shovel_contact_xi=self.shovel_contact_xi, name=name or self.name,
-            provenance=self.provenance + (f"; EI x{EI:g}, GJ x{GJ:g}" if (EI, GJ) != (1, 1) else ""),
+            provenance=self.provenance
+            + (f"; EI x{EI:g}, GJ x{GJ:g}" if (EI, GJ) != (1, 1) else ""),
             extras=dict(self.extras),
         )
 

@@ -13,7 +13,8 @@ def _positive(name: str, value: float, *, allow_zero: bool = False) -> float:
     if not math.isfinite(v):
         raise SpecError(name, value, "must be a finite number")
     if v < 0 or (v == 0 and not allow_zero):
-        raise SpecError(name, value, "must be positive" if not allow_zero else "must not be negative")
+        reason = "must not be negative" if allow_zero else "must be positive"
+        raise SpecError(name, value, reason)
     return v
 
 
