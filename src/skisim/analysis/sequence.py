@@ -1,0 +1,328 @@
+"""Analysis of a sequence of turns (seed 002): turn segmentation, per-turn radii and balances.
+
+Pure functions on arrays and on the Dataset of :func:`skisim.dynamics.skier.simulate_sequence`;
+nothing here knows about MuJoCo. Definitions (``docs/theory/skier.md``, section "Analysis"):
+
+- traverse angle beta = pi/2 + d phi with the heading phi = atan2(v_y, v_x) and the turn
+  direction d (+1 left, -1 right); a turn runs from beta = 45 deg to 135 deg, where the next
+  turn (other direction) starts at 45 deg;
+- the mean turn radius: least-squares circle (geometric distance, :func:`fit_circle`) through
+  the trajectory of the right ski's 10th segment centre projected on the snow, for beta from
+  60 to 120 deg, with the maximum deviation of those points from the circle;
+- bending radius of a ski: the contact length divided by the sum of the bending hinges'
+  deflections between the contact points; the loaded ski is the one with the larger normal
+  force in the window; torsion twist: the sum of the torsion hinge angles between the contact
+  points; radius of the bent edge projected on the snow:
+  1 / r_e = cos(theta) / r_s + sin(theta) / R_b (Howe's edge geometry, theory doc);
+- lateral balance (seed 002 eq 7) F_L = m v^2 / r - m g sin(alpha) cos(beta) against the
+  snow's shear force F_SS = sum of the sub-segments' shear forces towards the turn centre
+  (eq 8) and its capacity p* sum e L.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .turn import fit_circle
+
+__all__ = ["heading_angle", "traverse_angle", "segment_turns", "turn_radius_fit",
+           "bending_radius", "bent_edge_radius", "lateral_force_demand", "turn_metrics",
+           "sequence_summary", "WINDOW_DEG"]
+
+WINDOW_DEG = (60.0, 120.0)
+GRAVITY = 9.81
+
+
+def heading_angle(vx, vy):
+    """Direction of travel in the snow plane from the fall line, unwrapped. [rad]"""
+    return np.unwrap(np.arctan2(np.asarray(vy, float), np.asarray(vx, float)))
+
+
+def traverse_angle(heading, direction):
+    """Traverse angle beta = pi/2 + d phi of heading phi [rad] in turn direction d [-]. [rad]"""
+    return 0.5 * np.pi + np.asarray(direction) * np.asarray(heading)
+
+
+BETA_START = math.radians(45.0)
+BETA_END = math.radians(135.0)
+
+
+def segment_turns(vx, vy, first_direction=None, beta_start=BETA_START, beta_end=BETA_END):
+    """Split a run into turns by the traverse angle.
+
+    Parameters
+    ----------
+    vx, vy : array
+        Velocity in the snow plane (x down the fall line). [m/s]
+    first_direction : {+1, -1, None}
+        Direction of the first turn (+1 left); None: the sign of the first heading change.
+    beta_start, beta_end : float
+        A turn runs from ``beta_start`` to ``beta_end`` (beta_start + beta_end = pi). [rad]
+
+    Returns
+    -------
+    list of dict
+        Per turn: ``start``, ``stop`` (sample indices, stop exclusive), ``direction``,
+        ``completed`` (reached ``beta_end``), ``beta`` (array over the turn's samples) [rad].
+
+    Notes
+    -----
+    Turn k of direction d_k starts at the end of turn k - 1 (or at the first sample with
+    beta >= beta_start) and ends at the first later sample with beta_k >= beta_end; the next
+    turn has d_{k+1} = -d_k, so that beta_{k+1} = pi - beta_k = beta_start at the switch.
+    """
+    phi = heading_angle(vx, vy)
+    n = phi.size
+    if n < 2:
+        return []
+    if first_direction is None:
+        change = phi[min(n - 1, max(1, n // 20))] - phi[0]
+        first_direction = 1.0 if change >= 0 else -1.0
+    d = float(first_direction)
+    turns = []
+    i = 0
+    beta = traverse_angle(phi, d)
+    started = np.nonzero(beta >= beta_start - 1e-9)[0]
+    if started.size == 0:
+        return []
+    i = int(started[0])
+    while i < n - 1:
+        beta = traverse_angle(phi, d)
+        ahead = np.nonzero(beta[i + 1:] >= beta_end)[0]
+        stop = i + 1 + int(ahead[0]) if ahead.size else n
+        turns.append({"start": i, "stop": stop, "direction": d,
+                      "completed": bool(ahead.size), "beta": beta[i:stop]})
+        if not ahead.size:
+            break
+        i = stop
+        d = -d
+    return turns
+
+
+def turn_radius_fit(x, y, beta, window_deg=WINDOW_DEG):
+    """Least-squares circle through the points with beta inside ``window_deg``.
+
+    Returns the :func:`fit_circle` dict plus ``mask`` (the samples used) and ``beta_range``
+    (smallest, largest beta of those samples) [rad]; NaN radius with fewer than 5 points.
+    """
+    beta = np.asarray(beta, float)
+    lo, hi = np.radians(window_deg)
+    mask = (beta >= lo) & (beta <= hi)
+    if mask.sum() < 5:
+        out = {"xc": math.nan, "yc": math.nan, "radius": math.nan, "rms": math.nan,
+               "max": math.nan}
+        out.update(mask=mask, beta_range=(math.nan, math.nan))
+        return out
+    fit = fit_circle(np.asarray(x)[mask], np.asarray(y)[mask])
+    fit["mask"] = mask
+    fit["beta_range"] = (float(beta[mask].min()), float(beta[mask].max()))
+    return fit
+
+
+def bending_radius(bend_angles, joint_xi, tail_xi, shovel_xi):
+    """Bending radius of the ski between its contact points.
+
+    Parameters
+    ----------
+    bend_angles : array (..., joint)
+        Bending hinge deflections from the unloaded shape. [rad]
+    joint_xi : array (joint,)
+        Stations of the hinges. [m]
+    tail_xi, shovel_xi : float
+        Contact points. [m]
+
+    Returns
+    -------
+    array (...)
+        R_b = (xi_shovel - xi_tail) / |sum of the deflections between them|. [m]
+    """
+    inside = (np.asarray(joint_xi) > tail_xi) & (np.asarray(joint_xi) < shovel_xi)
+    total = np.abs(np.asarray(bend_angles)[..., inside].sum(axis=-1))
+    with np.errstate(divide="ignore"):
+        return np.where(total > 0, (shovel_xi - tail_xi) / total, np.inf)
+
+
+def bent_edge_radius(sidecut_radius, edge_angle, bend_radius):
+    """Radius of the edge of a ski bent to ``bend_radius`` [m], projected on the snow. [m]
+
+    Notes
+    -----
+    The edge's curvature has a component 1/r_s in the base plane (sidecut) and 1/R_b normal
+    to it (bending); tilted by the edge angle theta their projections on the snow plane add:
+    1/r_e = cos(theta)/r_s + sin(theta)/R_b. With R_b = r_s cos(theta)/sin(theta) x ... the
+    edge lies in the snow plane and r_e reduces to Howe's r_s cos(theta).
+    """
+    th = np.abs(np.asarray(edge_angle, float))
+    return 1.0 / (np.cos(th) / sidecut_radius + np.sin(th) / np.asarray(bend_radius, float))
+
+
+def lateral_force_demand(mass, speed, radius, inclination, beta):
+    """Lateral force the snow must supply (seed 002 eq 7). [N]
+
+    Parameters
+    ----------
+    mass : float
+        Skier with equipment. [kg]
+    speed : array
+        [m/s]
+    radius : array
+        Turn radius. [m]
+    inclination : float
+        Slope angle alpha. [rad]
+    beta : array
+        Traverse angle. [rad]
+
+    Returns
+    -------
+    array
+        F_L = m v^2 / r - m g sin(alpha) cos(beta). [N]
+    """
+    return (mass * np.asarray(speed) ** 2 / np.asarray(radius)
+            - mass * GRAVITY * math.sin(inclination) * np.cos(beta))
+
+
+def _window_mean(a, mask):
+    a = np.asarray(a, float)
+    return float(a[mask].mean()) if mask.any() else math.nan
+
+
+def turn_metrics(ds, turn: dict, window_deg=WINDOW_DEG) -> dict:
+    """Per-turn results of a sequence Dataset (module docstring for the definitions)."""
+    a = ds.attrs
+    sl = slice(turn["start"], turn["stop"])
+    beta = turn["beta"]
+    right = list(ds["ski"].values).index("right")
+    tx = ds["track_x"].values[sl, right]
+    ty = ds["track_y"].values[sl, right]
+    fit = turn_radius_fit(tx, ty, beta, window_deg)
+    mask = fit["mask"]
+    speed = ds["speed"].values[sl]
+    out = {
+        "index": None,
+        "direction": "left" if turn["direction"] > 0 else "right",
+        "completed": turn["completed"],
+        "t_start_s": float(ds["time"].values[turn["start"]]),
+        "t_end_s": float(ds["time"].values[turn["stop"] - 1]),
+        "mean_radius_m": fit["radius"],
+        "max_deviation_m": fit["max"],
+        "beta_range_deg": [math.degrees(v) for v in fit["beta_range"]],
+        "speed_start_m_s": float(speed[0]),
+        "speed_end_m_s": float(speed[-1]),
+    }
+    if not mask.any():
+        return out
+    normal = ds["normal_total"].values[sl]
+    loaded = int(np.argmax(normal[mask].mean(axis=0)))
+    unloaded = 1 - loaded
+    tail, shovel = float(a["tail_contact_xi_m"]), float(a["shovel_contact_xi_m"])
+    jx = ds["joint_xi"].values
+    bend = ds["bend_angle"].values[sl]
+    twist = ds["twist_angle"].values[sl]
+    inside = (jx > tail) & (jx < shovel)
+    rs = float(a["sidecut_radius_m"])
+    edge = np.abs(ds["edge_angle"].values[sl])
+    names = list(ds["ski"].values)
+    for label, s in (("loaded", loaded), ("unloaded", unloaded)):
+        curvature = np.abs(bend[:, s, inside].sum(axis=-1))[mask].mean() / (shovel - tail)
+        Rb = 1.0 / curvature if curvature > 0 else math.inf
+        out[f"bending_radius_{label}_m"] = float(Rb)
+        out[f"edge_radius_{label}_m"] = float(bent_edge_radius(rs, edge[mask, s].mean(), Rb))
+        out[f"torsion_{label}_deg"] = float(np.degrees(
+            np.abs(twist[:, s, inside].sum(axis=-1))[mask].mean()))
+        out[f"edge_angle_{label}_deg"] = float(np.degrees(edge[mask, s].mean()))
+    out["loaded_ski"] = names[loaded]
+    # lateral balance
+    mass = float(a["total_mass_kg"])
+    alpha = float(a["slope_inclination_rad"])
+    F_L = lateral_force_demand(mass, speed, fit["radius"], alpha, beta)
+    lateral = ds["lateral_force"].values[sl].astype(float)          # time, ski, xi
+    F_SS = -turn["direction"] * lateral.sum(axis=(1, 2))
+    pen = ds["penetration"].values[sl].astype(float)
+    L = ds["sub_segment_length"].values
+    capacity = float(a["shear_strength_pa"]) * (pen * L).sum(axis=(1, 2))
+    middle = mask & (np.abs(beta - math.pi / 2) <= math.radians(10.0))
+    out.update({
+        "lateral_demand_mean_N": _window_mean(F_L, mask),
+        "shear_force_mean_N": _window_mean(F_SS, mask),
+        "shear_capacity_mean_N": _window_mean(capacity, mask),
+        "lateral_demand_middle_N": _window_mean(F_L, middle),
+        "shear_force_middle_N": _window_mean(F_SS, middle),
+        "lateral_excess_end_N": float(np.max(F_L[beta > math.radians(window_deg[1])] -
+                                             F_SS[beta > math.radians(window_deg[1])]))
+        if np.any(beta > math.radians(window_deg[1])) else math.nan,
+    })
+    inside_xi = (ds["xi"].values >= tail) & (ds["xi"].values <= shovel)
+    loaded_pen = pen[:, loaded][:, inside_xi]
+    out["mean_penetration_m"] = _window_mean(loaded_pen.mean(axis=1), mask)
+    out["max_penetration_m"] = float(loaded_pen[mask].max())
+    # driving constraints and steering
+    roll = ds["roll_torque"].values[sl]
+    shank = ds["shank_torque"].values[sl]
+    servo = ds["servo_torque"].values[sl]
+    out.update({
+        "roll_torque_mean_N_m": _window_mean(roll, mask),
+        "roll_torque_peak_N_m": float(np.abs(roll).max()),
+        "shank_torque_peak_N_m": float(np.abs(shank).max()),
+        "servo_torque_peak_N_m": float(np.abs(servo).max()),
+        "slip_angle_mean_deg": float(np.degrees(np.abs(_wrap(
+            ds["yaw"].values[sl] - heading_angle(ds["vx"].values[sl],
+                                                 ds["vy"].values[sl])))[mask].mean())),
+    })
+    return out
+
+
+def _wrap(a):
+    return np.angle(np.exp(1j * np.asarray(a)))
+
+
+def sequence_summary(ds) -> dict:
+    """Scalar results of a sequence of turns (the JSON of ``skisim turn --json``).
+
+    Keys: ``turns`` (list of :func:`turn_metrics` dicts with ``mean_radius_m``,
+    ``max_deviation_m``, ``beta_range_deg``, ``speed_start_m_s``, ``speed_end_m_s`` and the
+    bending/torsion/balance/torque measures), ``turn_count`` (completed turns),
+    ``fall_line_distance_m`` (distance of the track point down the fall line),
+    ``penetration_range_m`` ([smallest, largest] peak edge penetration of the loaded ski in
+    the fitting windows), ``speed_start_m_s``, ``speed_end_m_s``, ``max_tracking_error_deg``
+    (driving constraints), ``simulated_s``, ``wall_time_s``, ``wall_per_simulated``,
+    ``status``.
+    """
+    a = ds.attrs
+    first = 1.0 if a.get("first_turn", "left") == "left" else -1.0
+    vx, vy = ds["vx"].values, ds["vy"].values
+    turns = segment_turns(vx, vy, first)
+    metrics = []
+    for k, turn in enumerate(turns):
+        m = turn_metrics(ds, turn)
+        m["index"] = k + 1
+        metrics.append(m)
+    right = list(ds["ski"].values).index("right")
+    tx = ds["track_x"].values[:, right]
+    peaks = []
+    for m, turn in zip(metrics, turns, strict=True):
+        if "max_penetration_m" in m:
+            sl = slice(turn["start"], turn["stop"])
+            mask = turn_radius_fit(tx[sl], tx[sl], turn["beta"])["mask"]
+            loaded = list(ds["ski"].values).index(m["loaded_ski"])
+            peak = ds["penetration"].values[sl, loaded].max(axis=1)[mask]
+            peaks.append(peak)
+    peaks = np.concatenate(peaks) if peaks else np.array([math.nan])
+    speed = ds["speed"].values
+    simulated = float(a["simulated_s"])
+    out = {
+        "turns": metrics,
+        "turn_count": int(sum(1 for m in metrics if m["completed"])),
+        "fall_line_distance_m": float(tx[-1] - tx[0]),
+        "penetration_range_m": [float(np.nanmin(peaks)), float(np.nanmax(peaks))],
+        "speed_start_m_s": float(speed[0]),
+        "speed_end_m_s": float(speed[-1]),
+        "simulated_s": simulated,
+        "wall_time_s": float(a["wall_time_s"]),
+        "wall_per_simulated": float(a["run_wall_time_s"]) / max(simulated, 1e-9),
+        "status": a["status"],
+    }
+    if "drive_error" in ds:
+        out["max_tracking_error_deg"] = float(np.degrees(np.abs(ds["drive_error"].values).max()))
+    return out

@@ -1,0 +1,769 @@
+"""The seed-002 skier-ski system on MuJoCo and its sequence of turns.
+
+Public entry points: :func:`build_skier` (the ``MjSpec`` model), :func:`prepare_skier`
+(place, settle), :func:`simulate_sequence` (the run, an ``xarray.Dataset``) and
+:func:`run_skier_case` (a resolved config dict -> summary dict + Dataset).
+
+Kinematic tree (``docs/theory/skier.md``; world = slope frame, x down the fall line, z normal):
+
+``skier``  the rigid skier body (mass, inertia). Joints at its CoM, in this order: slides along
+    x, y, z, then hinges yaw (about the snow normal), pitch (about the yawed transverse axis)
+    and roll (about the skis' long axis). The roll hinge is a driving constraint: a joint
+    equality whose ``eq_data`` is set to minus the mean programmed edge angle each step (the
+    skier leans about the CoM, carving without angulation, chi = mean edge angle + 90 deg).
+``shank_left/right``  weightless shanks with boot soles, each on a slide along the skier's
+    axis (leg length) and a hinge about the ski's long axis at the boot sole (the ankle's
+    edging, which turns the ski about its own axis without swinging it); both are driving
+    constraints: the legs' lengths put both skis on the snow plane and (optionally) keep the
+    CoM at its height above the snow through the lean; the hinge sets the difference of each
+    ski's edge angle from the mean (:func:`skisim.control.program.driving_targets`).
+``toe_left/right``  the toe piece, joined to the boot sole by a spherical (ball) joint at the
+    toe and fixed (a bracket) to the ski segment under it; the ski chain hangs off it.
+``heel_left/right``  the heel piece, on a slide along the heel segment (translational joint)
+    plus a pin about the transverse axis, welded to the boot sole: the ski bends freely under
+    the boot while the boot sole sets the ski's roll and yaw at the heel.
+
+All "weightless" parts carry ``Skier.part_mass`` and their joints ``Skier.part_armature``
+(MuJoCo needs mass on jointed bodies); the skier body's mass is reduced so that the total is
+``Skier.mass``. The per-step work is one compiled call (program + servo + snow contact)
+between ``mj_step1`` and ``mj_step2``.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import asdict, dataclass, field
+
+import mujoco
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+from ..control import program as prog
+from ..snow import laws
+from ..specs import Ski, Slope, Snow, SpecError
+from ..specs.dynamics import ContactSettings, DynamicsSolver
+from ..specs.skier import EdgeProgram, SequenceScenario, Skier
+from . import kernel as kn
+from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
+from .physics import DivergenceError, SkiPhysics
+
+__all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
+           "run_skier_case", "default_skier_solver", "mounting_xi", "STATUS_COMPLETED"]
+
+STATUS_COMPLETED = "completed"
+SIDES = ("left", "right")
+CARRIER_JOINTS = ("skier_x", "skier_y", "skier_z", "skier_yaw", "skier_pitch", "skier_roll")
+FALL_ANGLE = math.radians(60.0)     # |skier axis from the snow normal - programmed lean| > this
+
+
+def default_skier_solver(**changes) -> DynamicsSolver:
+    """Solver settings of the skier: seed 002's 18 + 1 segments, dt = 2e-4 s."""
+    base = dict(segments=19, segment_layout="shovel", timestep=2.0e-4, record_interval=0.01,
+                settle_joint_damping_factor=1.0)
+    base.update(changes)
+    return DynamicsSolver(**base)
+
+
+def mounting_xi(ski: Ski, skier: Skier) -> float:
+    """Station of the mounting point (boot sole centre) from the tail. [m]"""
+    xi = 0.455 * ski.length if skier.mounting_xi is None else skier.mounting_xi
+    if not skier.boot_sole_length / 2 < xi < ski.length - skier.boot_sole_length / 2:
+        raise SpecError("skier.mounting_xi", xi, "the boot sole must lie on the ski")
+    return float(xi)
+
+
+@dataclass
+class SkierModel:
+    """What :func:`build_skier` produced: the spec, the chain layout and the names it used."""
+
+    spec: object
+    layout: ModelLayout
+    mount_xi: float
+    toe_xi: float
+    heel_xi: float
+    part_count: int
+    skier_body_mass: float
+    equality_names: dict = field(default_factory=dict)
+
+
+def _part(parent, name, pos, mass, size=0.01):
+    body = parent.add_body(name=name, pos=list(pos))
+    i = mass * size**2 / 6
+    _set_inertial(body, mass, [0, 0, 0], [i, i, i])
+    return body
+
+
+def _joint(body, name, kind, axis, armature=0.0, pos=(0.0, 0.0, 0.0)):
+    j = body.add_joint(name=name, type=kind, axis=list(axis), pos=list(pos))
+    j.armature = float(armature)
+    return j
+
+
+def _joint_equality(spec, name, joint, solref):
+    eq = spec.add_equality(name=name, type=mujoco.mjtEq.mjEQ_JOINT,
+                           objtype=mujoco.mjtObj.mjOBJ_JOINT, name1=joint)
+    data = np.zeros(len(eq.data))
+    eq.data = data
+    eq.solref = list(solref)
+    return eq
+
+
+def build_skier(ski: Ski, skier: Skier, inclination: float, solver: DynamicsSolver | None = None,
+                contact: ContactSettings | None = None, binding: str = "free") -> SkierModel:
+    """The skier-ski system as an ``MjSpec`` (module docstring).
+
+    Parameters
+    ----------
+    ski : Ski
+        Both skis (equal).
+    skier : Skier
+        Body and binding geometry.
+    inclination : float
+        Slope inclination alpha; gravity (g sin alpha, 0, -g cos alpha). [rad]
+    solver, contact : optional
+        Numerical settings and contact-law choices.
+    binding : str
+        "free" (spherical toe + translational heel: the ski bends under the boot) or "rigid"
+        (the boot sole clamps the ski over its length: for comparison only).
+
+    Returns
+    -------
+    SkierModel
+    """
+    solver = solver or default_skier_solver()
+    contact = contact or ContactSettings()
+    if binding not in ("free", "rigid"):
+        raise SpecError("skier.binding", binding, "must be 'free' or 'rigid'")
+    a = inclination
+    spec = _new_spec(solver, (GRAVITY * math.sin(a), 0.0, -GRAVITY * math.cos(a)))
+    xm = mounting_xi(ski, skier)
+    toe_xi = xm + skier.boot_sole_length / 2
+    heel_xi = xm - skier.boot_sole_length / 2
+    h = skier.com_height
+    parts = 2 * 3               # 2 x (shank with boot sole, toe piece, heel piece)
+    body_mass = skier.mass - 2 * ski.mass - parts * skier.part_mass
+    if body_mass <= 0:
+        raise SpecError("skier.mass", skier.mass, "must exceed the mass of skis and parts")
+    solref = [2.0 * solver.timestep, 1.0]
+
+    top = spec.worldbody.add_body(name="skier", pos=[0.0, 0.0, h])
+    _set_inertial(top, body_mass, [0, 0, 0], skier.inertia)
+    g = top.add_geom(type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[0.15, 0.2, 0.35],
+                     pos=[0, 0, 0.1])
+    g.contype = g.conaffinity = 0
+    g.mass = 0.0
+    H, S = mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE
+    for name, kind, axis in zip(CARRIER_JOINTS, (S, S, S, H, H, H),
+                                ([1, 0, 0], [0, 1, 0], [0, 0, 1], [0, 0, 1], [0, 1, 0],
+                                 [1, 0, 0]), strict=True):
+        _joint(top, name, kind, axis)
+    eqs = {"roll": "eq_roll"}
+    _joint_equality(spec, "eq_roll", "skier_roll", solref)
+    chains = []
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        shank = _part(top, f"shank_{side}", [0, sign * skier.stance_width / 2, 0],
+                      skier.part_mass)
+        _joint(shank, f"leg_{side}", S, [0, 0, -1], skier.part_armature)
+        _joint(shank, f"shank_{side}", H, [1, 0, 0], skier.part_armature,
+               pos=(-skier.com_offset, 0.0, -h + skier.stand_height))
+        _joint_equality(spec, f"eq_leg_{side}", f"leg_{side}", solref)
+        _joint_equality(spec, f"eq_shank_{side}", f"shank_{side}", solref)
+        eqs[f"shank_{side}"] = f"eq_shank_{side}"
+        eqs[f"leg_{side}"] = f"eq_leg_{side}"
+        joint_z = -h + skier.stand_height
+        if binding == "free":
+            toe = _part(shank, f"toe_{side}", [toe_xi - xm - skier.com_offset, 0, joint_z],
+                        skier.part_mass)
+            _joint(toe, f"toe_{side}", mujoco.mjtJoint.mjJNT_BALL, [0, 0, 1],
+                   skier.part_armature)
+            chain = add_ski_chain(toe, ski, solver, contact, f"{side}ski", toe_xi,
+                                  [0.0, 0.0, -skier.stand_height], [1.0, 0.0, 0.0, 0.0])
+            seg = int(np.clip(np.searchsorted(chain.bounds, heel_xi, side="right") - 1, 0,
+                              len(chain.body_names) - 1))
+            centre = 0.5 * (chain.bounds[seg] + chain.bounds[seg + 1])
+            heel = _part(spec.body(chain.body_names[seg]), f"heel_{side}",
+                         [heel_xi - centre, 0.0, skier.stand_height], skier.part_mass)
+            _joint(heel, f"heel_{side}_slide", S, [1, 0, 0], skier.part_armature)
+            _joint(heel, f"heel_{side}_pitch", H, [0, 1, 0], skier.part_armature)
+            weld = spec.add_equality(name=f"eq_heel_{side}", type=mujoco.mjtEq.mjEQ_WELD,
+                                     objtype=mujoco.mjtObj.mjOBJ_BODY, name1=f"shank_{side}",
+                                     name2=f"heel_{side}")
+            data = np.zeros(len(weld.data))
+            data[10] = 1.0                      # torque scale; relpose from qpos0
+            weld.data = data
+            weld.solref = solref
+        else:
+            # rigid: the ski's mounting segment is fixed to the shank (plus two inert parts so
+            # the mass bookkeeping is the same)
+            chain = add_ski_chain(shank, ski, solver, contact, f"{side}ski", xm,
+                                  [-skier.com_offset, 0.0, -h], [1.0, 0.0, 0.0, 0.0])
+            _part(shank, f"toe_{side}", [toe_xi - xm - skier.com_offset, 0, joint_z],
+                  skier.part_mass)
+            _part(shank, f"heel_{side}", [heel_xi - xm - skier.com_offset, 0, joint_z],
+                  skier.part_mass)
+        chains.append(chain)
+    layout = ModelLayout(chains=chains, frame_body="skier", edge_angle=0.0)
+    return SkierModel(spec=spec, layout=layout, mount_xi=xm, toe_xi=toe_xi, heel_xi=heel_xi,
+                      part_count=parts, skier_body_mass=body_mass, equality_names=eqs)
+
+
+# ---------------------------------------------------------------------- compiled step
+_STEP = None
+
+
+def _make_step():
+    import numba
+
+    contact = kn.get_numba_kernel()
+    evaluate = prog.compiled_evaluate()
+    targets = prog.compiled_driving_targets()
+
+    @numba.njit(cache=False)
+    def control_and_contact(t_next, qpos, qvel, eq_data, qfrc_applied, ctrl_index, program, state,
+                            leg_params, tgt, xpos, xmat, xipos, cvel, subtree_com, body_rootid,
+                            sub_int, sub_float, ski_start, params, xfrc, out, scratch,
+                            use_snow):
+        evaluate(t_next, qvel[ctrl_index[0]], qvel[ctrl_index[1]], qpos[ctrl_index[8]],
+                 qvel[ctrl_index[2]], program, state)
+        targets(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[0], leg_params[1],
+                leg_params[2], leg_params[3], tgt)
+        for j in range(5):
+            eq_data[ctrl_index[3 + j], 0] = tgt[j]
+        qfrc_applied[ctrl_index[2]] = state[prog.ST_SERVO_TORQUE]
+        if use_snow:
+            contact(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+                    ski_start, params, xfrc, out, scratch)
+
+    return control_and_contact
+
+
+def get_step_function():
+    """The compiled per-step function (program, servo, driving-constraint targets, snow)."""
+    global _STEP
+    if _STEP is None:
+        _STEP = _make_step()
+    return _STEP
+
+
+class SkierPhysics(SkiPhysics):
+    """:class:`SkiPhysics` of the skier model plus the program state and skier accessors."""
+
+    def __init__(self, model: SkierModel, snow, contact, skier: Skier, program: EdgeProgram,
+                 ski: Ski, first_turn: str, solver: DynamicsSolver):
+        super().__init__(model.spec, model.layout, snow, contact, drag_area=skier.drag_area,
+                         kernel="numba", max_speed=solver.max_speed)
+        self.skier_model = model
+        self.skier = skier
+        self.ski = ski
+        self.solver = solver
+        self.program = program
+        m = self.model
+        jid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
+        eid = lambda n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, n)  # noqa: E731
+        self.carrier_qadr = np.array([m.jnt_qposadr[jid(n)] for n in CARRIER_JOINTS])
+        self.carrier_dof = np.array([m.jnt_dofadr[jid(n)] for n in CARRIER_JOINTS])
+        self.leg_qadr = np.array([m.jnt_qposadr[jid(f"leg_{s}")] for s in SIDES])
+        self.leg_dof = np.array([m.jnt_dofadr[jid(f"leg_{s}")] for s in SIDES])
+        self.shank_qadr = np.array([m.jnt_qposadr[jid(f"shank_{s}")] for s in SIDES])
+        self.shank_dof = np.array([m.jnt_dofadr[jid(f"shank_{s}")] for s in SIDES])
+        self.eq_ids = {k: eid(v) for k, v in model.equality_names.items()}
+        self.target_eq = np.array([self.eq_ids[k] for k in ("roll", "shank_left", "shank_right",
+                                                             "leg_left", "leg_right")])
+        dof = self.carrier_dof
+        self.ctrl_index = np.r_[[dof[0], dof[1], dof[3]], self.target_eq,
+                                [self.carrier_qadr[3]]].astype(np.int64)
+        self.program_vec = prog.program_vector(program, ski.sidecut_radius)
+        self.state = prog.initial_state(program, first_turn)
+        self.leg_params = np.array([skier.com_height, skier.stance_width,
+                                    1.0 if skier.leg_extension else 0.0, skier.max_leg_factor])
+        self.targets = np.zeros(5)
+        self.skier_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "skier")
+        # the segment holding the mounting point (edge angle) and the 10th segment (track)
+        bounds = model.layout.chains[0].bounds
+        self.mount_segment = int(np.searchsorted(bounds, model.mount_xi, side="right") - 1)
+        self.track_segment = min(9, len(bounds) - 2)
+        self.mount_body = np.array([ids[self.mount_segment] for ids in self.chain_body_ids])
+        self.track_body = np.array([ids[self.track_segment] for ids in self.chain_body_ids])
+        self.twist_qadr = []
+        for chain in model.layout.chains:
+            self.twist_qadr.append(np.array([m.jnt_qposadr[jid(n)]
+                                             for n in chain.torsion_joint_names]))
+        self._step_fn = get_step_function()
+        self.frozen = False
+
+    # -------------------------------------------------------------- targets, stepping
+    def apply_targets(self, left: float, right: float):
+        """Set the driving constraints' targets for signed edge angles (left, right) [rad] and
+        return them (roll, shank left, shank right, leg left, leg right)."""
+        lp = self.leg_params
+        prog.driving_targets(left, right, lp[0], lp[1], lp[2], lp[3], self.targets)
+        self.model.eq_data[self.target_eq, 0] = self.targets
+        return self.targets.copy()
+
+    def step(self, n: int = 1):
+        """Advance ``n`` steps: step1 -> compiled program + servo + snow -> step2."""
+        m, d = self.model, self.data
+        if self.frozen:
+            return super().step(n)
+        step1, step2 = mujoco.mj_step1, mujoco.mj_step2
+        f = self._step_fn
+        dt = m.opt.timestep
+        args = (self.body_rootid, self.sub_int, self.sub_float, self.ski_start, self.params)
+        use_snow = self.snow is not None
+        eq, qfrc = m.eq_data, d.qfrc_applied
+        ci, pv, st, lp = self.ctrl_index, self.program_vec, self.state, self.leg_params
+        tg = self.targets
+        for _ in range(n):
+            step1(m, d)
+            f(d.time + dt, d.qpos, d.qvel, eq, qfrc, ci, pv, st, lp, tg, d.xpos, d.xmat,
+              d.xipos, d.cvel, d.subtree_com, *args, d.xfrc_applied, self.out, self.scratch,
+              use_snow)
+            step2(m, d)
+
+    # -------------------------------------------------------------- accessors
+    def edge_angle(self) -> np.ndarray:
+        """Edge angle of each ski (left, right) at its mounting segment, + = left edge down.
+        [rad]"""
+        y_z = self.data.xmat[self.mount_body, 7]
+        return np.arcsin(np.clip(-y_z, -1.0, 1.0))
+
+    def frame_velocity(self) -> np.ndarray:
+        """Velocity of the skier body's CoM (the carrier's slides). [m/s]"""
+        return self.data.qvel[self.carrier_dof[:3]].copy()
+
+    def yaw(self) -> float:
+        """Yaw of the skier-ski system: angle of the skis' long axis from the fall line. [rad]"""
+        return float(self.data.qpos[self.carrier_qadr[3]])
+
+    def yaw_rate(self) -> float:
+        """Yaw rate about the snow normal. [rad/s]"""
+        return float(self.data.qvel[self.carrier_dof[3]])
+
+    def constraint_torques(self) -> np.ndarray:
+        """Generalised constraint forces of the driving constraints: roll [N m], shank left,
+        shank right [N m], leg extension [N]."""
+        q = self.data.qfrc_constraint
+        return np.array([q[self.carrier_dof[5]], q[self.shank_dof[0]], q[self.shank_dof[1]],
+                         q[self.leg_dof[0]], q[self.leg_dof[1]]])
+
+    def system_com(self) -> np.ndarray:
+        """Mass centre of the whole skier-ski system. [m]"""
+        return self.data.subtree_com[self.skier_id].copy()
+
+    def track_point(self) -> np.ndarray:
+        """Origins of the 10th segments (base centre line) of (left, right) ski. [m]"""
+        return self.data.xpos[self.track_body].copy()
+
+    def bend_deflection(self) -> np.ndarray:
+        """Bending-hinge angles minus their spring references, per ski and joint. [rad]"""
+        d = self.data
+        return np.array([d.qpos[adr] - ref for adr, ref in zip(self.bend_qadr, self.bend_ref,
+                                                                strict=True)])
+
+    def twist(self) -> np.ndarray:
+        """Torsion-hinge angles per ski and joint. [rad]"""
+        return np.array([self.data.qpos[adr] for adr in self.twist_qadr])
+
+
+# ---------------------------------------------------------------------- set-up
+def _scaled_ski(ski: Ski, scenario: SequenceScenario) -> Ski:
+    if scenario.stiffness_scale_EI == 1 and scenario.stiffness_scale_GJ == 1:
+        return ski
+    return ski.scaled(EI=scenario.stiffness_scale_EI, GJ=scenario.stiffness_scale_GJ)
+
+
+def prepare_skier(ski: Ski, snow: Snow | None, slope: Slope, skier: Skier | None = None,
+                  program: EdgeProgram | None = None,
+                  scenario: SequenceScenario | None = None,
+                  solver: DynamicsSolver | None = None, contact: ContactSettings | None = None,
+                  settle: bool = True, binding: str = "free") -> SkierPhysics:
+    """Build the skier physics at the start pose (first turn's edge angles, beta_start) and let
+    it settle at rest under the slope-normal gravity only (damped snow, stiffer joint damping).
+
+    Returns the :class:`SkierPhysics` with the clock at 0 and the slope-normal gravity still
+    set; :func:`launch_skier` starts the run.
+    """
+    skier = skier or Skier()
+    program = program or EdgeProgram()
+    scenario = scenario or SequenceScenario()
+    solver = solver or default_skier_solver()
+    contact = contact or ContactSettings()
+    ski_eff = _scaled_ski(ski, scenario)
+    model = build_skier(ski_eff, skier, slope.inclination, solver, contact, binding)
+    ph = SkierPhysics(model, snow, contact, skier, program, ski_eff, scenario.first_turn, solver)
+    ph.slope, ph.scenario = slope, scenario
+    m, d = ph.model, ph.data
+    st = ph.state
+    left, right = st[prog.ST_LEFT], st[prog.ST_RIGHT]
+    direction = st[prog.ST_DIRECTION]
+    heading = program.beta_start - math.pi / 2 if direction > 0 else math.pi / 2 - \
+        program.beta_start
+    tg = ph.apply_targets(left, right)
+    mean = 0.5 * (left + right)
+    q = d.qpos
+    q[ph.carrier_qadr[3]] = heading
+    q[ph.carrier_qadr[5]] = tg[0]
+    q[ph.shank_qadr] = tg[1:3]
+    q[ph.leg_qadr] = tg[3:5]
+    # height: the deepest edge point at the static penetration estimate
+    e0 = 0.0
+    if snow is not None:
+        weight_normal = skier.mass * GRAVITY * math.cos(slope.inclination)
+        qline = weight_normal / (2 * ski_eff.contact_length)
+        e0 = float(laws.wedge_penetration(qline, max(abs(mean), 1e-2), snow.hardness))
+    for _ in range(3):
+        mujoco.mj_forward(m, d)
+        lowest = _lowest_edge_height(d, ph)
+        q[ph.carrier_qadr[2]] += -e0 - lowest
+    mujoco.mj_forward(m, d)
+    m.opt.gravity[:] = (0.0, 0.0, -GRAVITY * math.cos(slope.inclination))
+    if settle and snow is not None and solver.settle_time > 0:
+        ph.set_snow(snow, normal_damping=solver.settle_damping)
+        damping = m.dof_damping.copy()
+        m.dof_damping[:] = damping * solver.settle_joint_damping_factor
+        ph.frozen = True              # the targets stay at the start pose while settling
+        ph.step(int(round(solver.settle_time / m.opt.timestep)))
+        ph.frozen = False
+        ph.check_divergence()
+        m.dof_damping[:] = damping
+        ph.set_snow(snow, normal_damping=contact.normal_damping)
+    d.qvel[:] = 0.0
+    d.time = 0.0
+    mujoco.mj_forward(m, d)
+    return ph
+
+
+def _lowest_edge_height(d, ph) -> float:
+    """Height of the lowest edge point of all sub-segments above the snow. [m]"""
+    body = ph.sub_int[:, 0]
+    s = ph.sub_float[:, 0]
+    hw = ph.sub_float[:, 3]
+    R = d.xmat[body].reshape(-1, 3, 3)
+    centre = d.xpos[body] + R[:, :, 0] * s[:, None]
+    z = centre[:, 2] - hw * np.abs(R[:, 2, 1])
+    return float(z.min())
+
+
+def launch_skier(ph: SkierPhysics, v0: float, start_yaw_rate: bool = True):
+    """Start the run: full slope gravity, speed ``v0`` along the skis, optionally the yaw rate
+    of a carved turn v0 / (r_s cos theta_mean), t = 0."""
+    m, d = ph.model, ph.data
+    a = ph.slope.inclination
+    m.opt.gravity[:] = (GRAVITY * math.sin(a), 0.0, -GRAVITY * math.cos(a))
+    yaw = ph.yaw()
+    d.qvel[:] = 0.0
+    d.qvel[ph.carrier_dof[0]] = v0 * math.cos(yaw)
+    d.qvel[ph.carrier_dof[1]] = v0 * math.sin(yaw)
+    if start_yaw_rate:
+        st = ph.state
+        mean = 0.5 * (st[prog.ST_LEFT] + st[prog.ST_RIGHT])
+        d.qvel[ph.carrier_dof[3]] = math.copysign(
+            v0 / (ph.ski.sidecut_radius * math.cos(mean)), mean)
+    d.time = 0.0
+    mujoco.mj_forward(m, d)
+
+
+# ---------------------------------------------------------------------- recording
+_SCALARS = ("time", "x", "y", "z", "vx", "vy", "vz", "com_x", "com_y", "com_z", "yaw",
+            "yaw_rate", "pitch", "roll", "leg", "beta", "turn", "direction", "phase",
+            "servo_torque", "target_yaw_rate", "roll_torque")
+_PER_SKI = ("edge_angle", "edge_target", "track_x", "track_y", "shank_torque", "leg_force",
+            "normal_total", "lateral_total")
+
+
+class _Recorder:
+    def __init__(self, ph: SkierPhysics, n_max: int):
+        self.ph = ph
+        self.n = 0
+        self.s = {k: np.zeros(n_max) for k in _SCALARS}
+        self.k = {k: np.zeros((n_max, 2)) for k in _PER_SKI}
+        nx = ph.n_sub_per_ski
+        nj = len(ph.bend_qadr[0])
+        self.f = {k: np.zeros((n_max, 2, nx), dtype=np.float32) for k in
+                  ("penetration", "normal_force", "lateral_force", "shear_utilisation",
+                   "local_edge_angle")}
+        self.bend = np.zeros((n_max, 2, nj), dtype=np.float32)
+        self.twist = np.zeros((n_max, 2, len(ph.twist_qadr[0])), dtype=np.float32)
+
+    def record(self):
+        ph, i = self.ph, self.n
+        d = ph.data
+        s, k, f = self.s, self.k, self.f
+        q = d.qpos
+        s["time"][i] = d.time
+        pos = d.xipos[ph.skier_id]
+        s["x"][i], s["y"][i], s["z"][i] = pos
+        s["vx"][i], s["vy"][i], s["vz"][i] = ph.frame_velocity()
+        s["com_x"][i], s["com_y"][i], s["com_z"][i] = ph.system_com()
+        s["yaw"][i] = q[ph.carrier_qadr[3]]
+        s["yaw_rate"][i] = ph.yaw_rate()
+        s["pitch"][i] = q[ph.carrier_qadr[4]]
+        s["roll"][i] = q[ph.carrier_qadr[5]]
+        s["leg"][i] = q[ph.leg_qadr].mean()
+        st = ph.state
+        s["beta"][i] = st[prog.ST_BETA]
+        s["turn"][i] = st[prog.ST_TURN]
+        s["direction"][i] = st[prog.ST_DIRECTION]
+        s["phase"][i] = st[prog.ST_PHASE]
+        s["servo_torque"][i] = st[prog.ST_SERVO_TORQUE]
+        s["target_yaw_rate"][i] = st[prog.ST_TARGET_YAW_RATE]
+        ct = ph.constraint_torques()
+        s["roll_torque"][i] = ct[0]
+        k["leg_force"][i] = ct[3:5]
+        k["shank_torque"][i] = ct[1:3]
+        k["edge_angle"][i] = ph.edge_angle()
+        k["edge_target"][i] = (st[prog.ST_LEFT], st[prog.ST_RIGHT])
+        tp = ph.track_point()
+        k["track_x"][i] = tp[:, 0]
+        k["track_y"][i] = tp[:, 1]
+        f["penetration"][i] = ph.penetration()
+        normal = ph.normal_force()
+        lateral = ph.lateral_force()
+        f["normal_force"][i] = normal
+        f["lateral_force"][i] = lateral
+        f["shear_utilisation"][i] = ph.shear_utilisation()
+        f["local_edge_angle"][i] = ph.local_edge_angle()
+        k["normal_total"][i] = normal.sum(axis=1)
+        k["lateral_total"][i] = lateral.sum(axis=1)
+        self.bend[i] = ph.bend_deflection()
+        self.twist[i] = ph.twist()
+        self.n += 1
+
+
+def _progress(progress, total):
+    if not progress:
+        return None
+    if callable(progress) and progress is not True:
+        return progress
+    from tqdm import tqdm
+
+    bar = tqdm(total=round(total, 2), unit="s sim", leave=False,
+               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
+
+    def update(done, _total):
+        bar.n = round(done, 2)
+        bar.refresh()
+        if done >= _total - 1e-9:
+            bar.close()
+
+    return update
+
+
+def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
+                      skier: Skier | None = None, program: EdgeProgram | None = None,
+                      scenario: SequenceScenario | None = None,
+                      solver: DynamicsSolver | None = None,
+                      contact: ContactSettings | None = None, progress=None) -> xr.Dataset:
+    """Simulate seed 002's sequence of turns and return its time series.
+
+    Parameters
+    ----------
+    ski : Ski
+        Both skis; EI, GJ scaled by ``scenario.stiffness_scale_EI/GJ``.
+    snow : Snow
+        H, p*, mu0 + mu1 v, unloading f1/f2.
+    slope : Slope, optional
+        Default 15 deg (seed 002).
+    skier, program, scenario : optional
+        :class:`Skier`, :class:`EdgeProgram`, :class:`SequenceScenario` (defaults: seed 002).
+    solver, contact : optional
+        :func:`default_skier_solver`, :class:`ContactSettings`.
+    progress : None, True or callable(done_s, total_s)
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``time`` [s], ``ski`` ("left", "right"), ``xi`` [m], ``joint``. Variables: the
+        skier CoM and its velocity, yaw, roll, beta, turn index, the programmed and measured
+        edge angles, the driving constraints' torques, the servo torque, the track of each
+        ski's 10th segment, per sub-segment penetration and forces, bending and torsion hinge
+        angles. Attrs: status, wall times, ski and snow data, the specs.
+    """
+    slope = slope or Slope(math.radians(15.0))
+    skier = skier or Skier()
+    program = program or EdgeProgram()
+    scenario = scenario or SequenceScenario()
+    solver = solver or default_skier_solver()
+    contact = contact or ContactSettings()
+    wall0 = _time.perf_counter()
+    ph = prepare_skier(ski, snow, slope, skier, program, scenario, solver, contact)
+    settle_wall = _time.perf_counter() - wall0
+    launch_skier(ph, scenario.v0, scenario.start_yaw_rate)
+    dt = ph.model.opt.timestep
+    per_record = max(1, int(round(solver.record_interval / dt)))
+    n_records = int(math.ceil(scenario.duration / (per_record * dt) - 1e-9))
+    rec = _Recorder(ph, n_records + 1)
+    ph.step(1)
+    rec.record()
+    status, message = STATUS_COMPLETED, ""
+    update = _progress(progress, scenario.duration)
+    run0 = _time.perf_counter()
+    try:
+        for _ in range(n_records):
+            steps = per_record
+            while steps > 0:
+                chunk = min(steps, solver.check_interval)
+                ph.step(chunk)
+                steps -= chunk
+                ph.check_divergence()
+            rec.record()
+            if update:
+                update(ph.time, scenario.duration)
+            i = rec.n - 1
+            tilt = math.acos(max(-1.0, min(1.0, ph.data.xmat[ph.skier_id, 8])))
+            if abs(tilt - abs(rec.s["roll"][i])) > FALL_ANGLE:
+                status, message = "fallen", f"skier tilted off its lean at t = {ph.time:.2f} s"
+                break
+            if ph.time > 0.5 and ph.speed() < 0.05:
+                status, message = "stopped", f"speed below 0.05 m/s at t = {ph.time:.2f} s"
+                break
+            if rec.k["normal_total"][i].sum() <= 0.0 and ph.time > 0.2:
+                status, message = "airborne", f"both skis off the snow at t = {ph.time:.2f} s"
+                break
+    except DivergenceError as exc:
+        status, message = "diverged", str(exc)
+    run_wall = _time.perf_counter() - run0
+    if update and status != STATUS_COMPLETED:
+        update(scenario.duration, scenario.duration)
+    return _to_dataset(rec, ph, status, message, _time.perf_counter() - wall0, run_wall,
+                       settle_wall, snow, contact, skier, program, scenario, slope)
+
+
+def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, contact, skier,
+                program, scenario, slope) -> xr.Dataset:
+    n = rec.n
+    s, k, f = rec.s, rec.k, rec.f
+
+    def var(data, dims, units, long_name):
+        return xr.Variable(dims, data, {"units": units, "long_name": long_name})
+
+    T, TS, TSX = ("time",), ("time", "ski"), ("time", "ski", "xi")
+    meta = {
+        "x": ("m", "skier CoM, down the fall line"),
+        "y": ("m", "skier CoM, across the slope"),
+        "z": ("m", "skier CoM, height above the snow plane"),
+        "vx": ("m/s", "skier CoM velocity down the fall line"),
+        "vy": ("m/s", "skier CoM velocity across the slope"),
+        "vz": ("m/s", "skier CoM velocity normal to the snow"),
+        "com_x": ("m", "CoM of the whole skier-ski system, down the fall line"),
+        "com_y": ("m", "CoM of the whole skier-ski system, across the slope"),
+        "com_z": ("m", "CoM of the whole skier-ski system, height"),
+        "yaw": ("rad", "angle of the skis' long axis from the fall line"),
+        "yaw_rate": ("rad/s", "yaw rate about the snow normal"),
+        "pitch": ("rad", "pitch of the skier-ski system (nose down +)"),
+        "roll": ("rad", "roll hinge angle (= minus the mean programmed edge angle)"),
+        "leg": ("m", "mean leg extension beyond the standing height"),
+        "beta": ("rad", "traverse angle of the current program turn"),
+        "turn": ("1", "program turn index (0 = first turn)"),
+        "direction": ("1", "program turn direction (+1 left, -1 right)"),
+        "phase": ("1", "program phase (0 carving, 1 edge change)"),
+        "servo_torque": ("N m", "yaw servo torque about the snow normal"),
+        "target_yaw_rate": ("rad/s", "yaw rate the servo steers to"),
+        "roll_torque": ("N m", "torque of the roll driving constraint"),
+    }
+    data_vars = {name: var(s[name][:n], T, *meta[name]) for name in meta}
+    data_vars["speed"] = var(np.hypot(np.hypot(s["vx"][:n], s["vy"][:n]), s["vz"][:n]), T,
+                             "m/s", "skier CoM speed")
+    per_ski = {
+        "edge_angle": ("rad", "edge angle at the mounting segment (+ = left edge down)"),
+        "edge_target": ("rad", "programmed edge angle (+ = left edge down)"),
+        "track_x": ("m", "10th segment centre (base), down the fall line"),
+        "track_y": ("m", "10th segment centre (base), across the slope"),
+        "shank_torque": ("N m", "torque of the shank driving constraint"),
+        "leg_force": ("N", "force of the leg-length driving constraint (+ = pushing the ski "
+                      "away from the CoM)"),
+        "normal_total": ("N", "total penetration force of the ski"),
+        "lateral_total": ("N", "total shear force of the ski, + = rightward of the edge"),
+    }
+    for name, (u, ln) in per_ski.items():
+        data_vars[name] = var(k[name][:n], TS, u, ln)
+    per_sub = {
+        "penetration": ("m", "edge penetration normal to the snow"),
+        "normal_force": ("N", "penetration force of the sub-segment, normal to the snow"),
+        "lateral_force": ("N", "shear force of the sub-segment in the snow plane, + = rightward"),
+        "shear_utilisation": ("1", "shear force / p* e L (1 = at the shear limit)"),
+        "local_edge_angle": ("rad", "edge angle of the running surface at the sub-segment"),
+    }
+    for name, (u, ln) in per_sub.items():
+        data_vars[name] = var(f[name][:n], TSX, u, ln)
+    data_vars["bend_angle"] = var(rec.bend[:n], ("time", "ski", "joint"), "rad",
+                                  "bending hinge angle minus its unloaded reference")
+    data_vars["twist_angle"] = var(rec.twist[:n], ("time", "ski", "joint"), "rad",
+                                   "torsion hinge angle")
+    chain = ph.layout.chains[0]
+    joint_xi = np.array([chain.bounds[i] if i > chain.binding_segment else chain.bounds[i + 1]
+                         for i in _chain_order(chain)])
+    order = np.argsort(joint_xi)
+    for name in ("bend_angle", "twist_angle"):
+        data_vars[name] = xr.Variable(data_vars[name].dims, data_vars[name].values[:, :, order],
+                                      data_vars[name].attrs)
+    ds = xr.Dataset(data_vars, coords={
+        "time": var(s["time"][:n], T, "s", "time after the launch"),
+        "ski": ("ski", list(SIDES)),
+        "xi": var(ph.xi, ("xi",), "m", "station along the ski from the tail"),
+        "sub_segment_length": var(ph.sub_length, ("xi",), "m", "sub-segment length"),
+        "joint_xi": var(joint_xi[order], ("joint",), "m", "station of the segment joint"),
+    })
+    ski = ph.ski
+    ds.attrs.update({
+        "skisim_version": __version__,
+        "model": "skier (seed 002)",
+        "status": status,
+        "status_message": message,
+        "wall_time_s": wall,
+        "run_wall_time_s": run_wall,
+        "settle_wall_time_s": settle_wall,
+        "simulated_s": float(s["time"][n - 1]) if n else 0.0,
+        "slope_inclination_rad": slope.inclination,
+        "sidecut_radius_m": ski.sidecut_radius,
+        "sidecut_depth_m": ski.sidecut_depth,
+        "tail_contact_xi_m": ski.tail_contact_xi,
+        "shovel_contact_xi_m": ski.shovel_contact_xi,
+        "mounting_xi_m": ph.skier_model.mount_xi,
+        "ski_length_m": ski.length,
+        "shear_strength_pa": snow.shear_strength if snow is not None else float("nan"),
+        "hardness_n_m3": snow.hardness if snow is not None else float("nan"),
+        "mu0": snow.mu0 if snow is not None else float("nan"),
+        "mu1": snow.mu1 if snow is not None else float("nan"),
+        "total_mass_kg": ph.total_mass(),
+        "timestep_s": float(ph.model.opt.timestep),
+        "segments": ph.solver.segments,
+        "sub_segments": contact.sub_segments,
+        "ski_name": ski.name,
+        "first_turn": scenario.first_turn,
+        "skier": repr(asdict(skier)),
+        "program": repr(asdict(program)),
+        "scenario": repr(asdict(scenario)),
+        "contact": repr(asdict(contact)),
+    })
+    return ds
+
+
+def _chain_order(chain):
+    """Segment indices in the order add_ski_chain created their joints."""
+    n = len(chain.body_names)
+    b = chain.binding_segment
+    return list(range(b + 1, n)) + list(range(b - 1, -1, -1))
+
+
+# ---------------------------------------------------------------------- config entry point
+def run_skier_case(cfg: dict, progress=None) -> tuple[dict, xr.Dataset]:
+    """Run one skier case from a resolved config dict (SI units) and summarise it.
+
+    Reads ``cfg["ski"]`` (a :class:`Ski` under ``"spec"``/``"ski"`` or a preset name), ``snow``,
+    ``slope``, ``skier``, ``program``, ``scenario``, ``solver``, ``contact`` (see
+    :func:`skisim.io.skier_config.specs_from_config`).
+
+    Returns
+    -------
+    (summary, dataset)
+        :func:`skisim.analysis.sequence.sequence_summary` of the run and the Dataset.
+    """
+    from ..analysis.sequence import sequence_summary
+    from ..io.skier_config import specs_from_config
+
+    specs = specs_from_config(cfg)
+    ds = simulate_sequence(progress=progress, **specs)
+    return sequence_summary(ds), ds
