@@ -23,6 +23,7 @@ def register(subparsers):
 
 
 def run(args) -> int:
+    import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
     from skisim.dynamics.run import sledge_mjcf
 
     cfg = _common.config_from_args(args, command="model")

@@ -63,6 +63,7 @@ def write_turn_results(summary: dict, ds, out) -> list:
 def run(args) -> int:
     import json
 
+    import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
     from skisim.dynamics.run import run_turn_config
 
     cfg = _common.config_from_args(args, command="turn")

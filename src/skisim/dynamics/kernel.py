@@ -169,7 +169,8 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
     out[:, O_LATERAL] = F_lat
     out[:, O_SHEAR_USE] = use
     out[:, O_UNLOAD] = factor
-    out[:, O_LAT_VEL] = v_lat
+    in_snow = (depth_left > 0) | (depth_right > 0)
+    out[:, O_LAT_VEL] = np.where(in_snow, v_lat, 0.0)
     out[:, O_FRICTION] = F_fric
     out[:, O_EDGE_SINE] = -y[:, 2]
     return xfrc, out
@@ -302,14 +303,22 @@ def _make_numba_kernel():
                     factor = min(1.0, max(0.0, (ratio - f1) / (f2 - f1)))
                 if depth > frontal:
                     frontal = depth
+                dL = scratch[k, 4]
+                dR = scratch[k, 5]
+                if dL <= 0.0 and dR <= 0.0:        # out of the snow: no force at all
+                    out[k, O_NORMAL] = 0.0
+                    out[k, O_LATERAL] = 0.0
+                    out[k, O_SHEAR_USE] = 0.0
+                    out[k, O_UNLOAD] = factor
+                    out[k, O_LAT_VEL] = 0.0
+                    out[k, O_FRICTION] = 0.0
+                    continue
                 b = sub_int[k, 0]
                 L = sub_float[k, 2]
                 px = scratch[k, 0]
                 py = scratch[k, 1]
                 pz = scratch[k, 2]
                 area = scratch[k, 3]
-                dL = scratch[k, 4]
-                dR = scratch[k, 5]
                 root = body_rootid[b]
                 rx = px - subtree_com[root, 0]
                 ry = py - subtree_com[root, 1]
