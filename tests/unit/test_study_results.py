@@ -98,4 +98,8 @@ def test_figure_kind_follows_the_grid(tmp_path):
                                     "ranges": {"load.Fz": [1000, 3000], "snow.k": [5e7, 2e8]}})
     assert [p.name for p in plot_study(sampled, tmp_path / "c")] == [
         "scatter_load_Fz.png", "scatter_snow_k.png"]
+    _, three = _assembled({"load.Fz": [1500.0, 2000.0], "snow.k": [1e8, 2e8],
+                           "load.My": [0.0, 20.0]})
+    assert [p.name for p in plot_study(three, tmp_path / "d")] == [
+        "effect_load_Fz.png", "effect_snow_k.png", "effect_load_My.png"]
     assert all(p.read_bytes()[:4] == b"\x89PNG" for p in (tmp_path / "b").iterdir())

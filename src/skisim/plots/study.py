@@ -6,8 +6,8 @@ Agg backend, so importing this module is cheap and needs no display.
 
 - :func:`plot_study` picks the figures from the study's grid: one grid dimension -> line plots
   of every metric against the swept key; two -> a heat map per metric plus line plots (one line
-  per value of the second key); samples or more dimensions -> scatter plots of every metric
-  against every swept key.
+  per value of the second key); three or more -> main-effect plots (mean and range over the
+  other keys against each key); samples -> scatter plots of every metric against every key.
 - :func:`plot_run_overview` draws the variables of a single run's Dataset (pressure.nc,
   turn.nc): lines for 1-D variables, a colour map for 2-D ones.
 """
@@ -154,6 +154,34 @@ def plot_scatter(ds, key: str, metrics: list[str], path: Path) -> Path:
     return _save(fig, path)
 
 
+def plot_main_effects(ds, key: str, metrics: list[str], path: Path) -> Path:
+    """Mean (line) and range (band) of each metric over all cases at each value of ``key``.
+
+    The main-effect plot of a grid with more than two dimensions: at each value of ``key`` the
+    metric is averaged over every combination of the other keys (failed cases left out).
+    """
+    plt = _pyplot()
+    fig, axes = _panels(plt, len(metrics))
+    x = ds[key].values
+    levels = np.array(sorted(set(x.tolist())))
+    for ax, name in zip(axes, metrics, strict=True):
+        y = ds[name].values.astype(float)
+        stats = []
+        for level in levels:
+            values = y[(x == level) & np.isfinite(y)]
+            stats.append((values.mean(), values.min(), values.max()) if values.size else
+                         (np.nan, np.nan, np.nan))
+        mean, low, high = np.array(stats).T
+        ax.fill_between(levels, low, high, alpha=0.25, label="range over the other keys")
+        ax.plot(levels, mean, marker="o", label="mean")
+        ax.set_xlabel(_label(ds, key))
+        ax.set_ylabel(_label(ds, name))
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="x-small")
+    fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: main effect of {key}")
+    return _save(fig, path)
+
+
 def _tick(value) -> str:
     return f"{value:.3g}" if isinstance(value, float | np.floating) else str(value)
 
@@ -196,6 +224,10 @@ def plot_study(ds, out_dir: str | Path, metrics: list[str] | None = None) -> lis
             paths.append(plot_lines(ds, pair[1], chunk,
                                     out / f"lines_{_safe(pair[1])}{suffix}.png",
                                     group_key=pair[0]))
+        elif grid_like:
+            for key in (k for dim in numeric for k in dim):
+                paths.append(plot_main_effects(ds, key, chunk,
+                                               out / f"effect_{_safe(key)}{suffix}.png"))
         else:
             for key in (k for dim in numeric for k in dim):
                 paths.append(plot_scatter(ds, key, chunk,
