@@ -54,7 +54,10 @@ def main():
     args_k = (d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, ph.body_rootid, ph.sub_int,
               ph.sub_float, ph.ski_start, ph.params, d.xfrc_applied, ph.out, ph.scratch)
     t_kernel = _best(lambda: kernel(*args_k), 2000)
-    t_engine = _best(lambda: (mujoco.mj_step1(m, d), mujoco.mj_step2(m, d)), 2000)
+    d_free = mujoco.MjData(m)          # engine alone on a copy (no snow: free flight)
+    mujoco.mj_copyData(d_free, m, d)
+    d_free.xfrc_applied[:] = 0.0
+    t_engine = _best(lambda: (mujoco.mj_step1(m, d_free), mujoco.mj_step2(m, d_free)), 2000)
     t_step = _best(lambda: ph.step(1), 2000)
     print(f"per step: engine (mj_step1 + mj_step2) {t_engine * 1e6:6.1f} us, "
           f"numba kernel {t_kernel * 1e6:6.1f} us, full step {t_step * 1e6:6.1f} us")

@@ -12,8 +12,8 @@ import csv
 import math
 from pathlib import Path
 
-__all__ = ["STUDY", "PUBLISHED", "BASE_CONFIG", "comparison_rows", "markdown_table",
-           "postprocess"]
+__all__ = ["STUDY", "SLOPE_STUDY", "PUBLISHED", "BASE_CONFIG", "comparison_rows",
+           "markdown_table", "postprocess"]
 
 #: Seed 001, Table 1: (ski type, theta [deg]) -> (r_1, r_5, r_H0, r_H4) [m].
 PUBLISHED = {
@@ -54,6 +54,21 @@ STUDY = {
         "scenario.v0": [1.0, 5.0],
     },
     "postprocess": "skisim.studies.seed001:postprocess",
+}
+
+
+#: The slope's effect (seed 001 does not state its inclination): real ski, v0 = 1 m/s, the three
+#: edge angles on 10, 15, 20 and 25 deg slopes. Run with
+#: ``skisim.studies.runner.run_study(skisim.studies.spec.load_study(SLOPE_STUDY), out)``.
+SLOPE_STUDY = {
+    "name": "seed001-slope",
+    "command": "turn",
+    "description": "Seed 001 sledge, real ski, v0 = 1 m/s: effect of the slope inclination",
+    "base": BASE_CONFIG,
+    "axes": {
+        "slope.inclination": [math.radians(a) for a in (10.0, 15.0, 20.0, 25.0)],
+        "scenario.edge_angle": [math.radians(15.0), math.radians(35.0), math.radians(55.0)],
+    },
 }
 
 
