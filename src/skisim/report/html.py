@@ -1,9 +1,10 @@
 """Build the HTML report of a study directory (study.nc) or a run directory (pressure.nc, turn.nc).
 
 The page is plain HTML with an inline style sheet; figures are ``<img src="data:image/png;
-base64,...">``. Figures already in the directory (``*.png`` and ``figures/*.png``) are embedded;
-a study without figures gets its sensitivity figures drawn by :mod:`skisim.plots.study`, a run
-without figures a generic overview of its variables.
+base64,...">``. A study's sensitivity figures are drawn afresh from study.nc by
+:mod:`skisim.plots.study` (plus any PNG a post-processing hook wrote next to it); a run's figures
+are the PNGs its command wrote (``*.png``, ``figures/*.png``), or, if there are none, a generic
+overview of its variables.
 """
 
 from __future__ import annotations
@@ -151,11 +152,11 @@ def _study_sections(directory: Path) -> tuple[str, list[str]]:
         rows = [[int(i), *[_fmt(ds[k].values[i]) for k in swept], ds["case_error"].values[i]]
                 for i in range(ds.sizes["case"]) if status[i] == "failed"]
         sections.append("<h2>Failed cases</h2>" + _grid_table(["case", *swept, "error"], rows))
-    figures = _pngs(directory)
-    if not figures:
-        tmp = Path(tempfile.mkdtemp(prefix="skisim-report-"))
-        figures = plot_study(ds, tmp)
-    sections.append("<h2>Figures</h2>" + "".join(_figure(p) for p in figures))
+    # drawn afresh from study.nc (figures/ may be older than the results); PNGs written next to
+    # study.nc by a post-processing hook are added
+    with tempfile.TemporaryDirectory(prefix="skisim-report-") as tmp:
+        figures = sorted(directory.glob("*.png")) + plot_study(ds, tmp)
+        sections.append("<h2>Figures</h2>" + "".join(_figure(p) for p in figures))
     for extra in sorted(directory.glob("*.md")):
         sections.append(f"<h2>{_esc(extra.name)}</h2><pre>{_esc(extra.read_text())}</pre>")
     csv_path = directory / "study.csv"
@@ -173,7 +174,7 @@ def _study_sections(directory: Path) -> tuple[str, list[str]]:
             status_col))
     sections.append(_json_block("Study file", attrs.get("study_json")))
     sections.append(_json_block("Resolved config of case 0", attrs.get("base_config_json")))
-    sections.append(_provenance(attrs, attrs.get("command")))
+    sections.insert(1, _provenance(attrs, attrs.get("command")))
     return f"skisim study {name}", sections
 
 
@@ -195,13 +196,13 @@ def _run_sections(directory: Path, nc: Path) -> tuple[str, list[str]]:
         rows = [(k, v) for k, v in attrs.items()
                 if isinstance(v, int | float | str) and len(str(v)) < 80]
     sections.append("<h2>Summary</h2>" + _kv_table(rows))
-    figures = _pngs(directory)
-    if not figures:
-        overview = plot_run_overview(ds, Path(tempfile.mkdtemp(prefix="skisim-report-"))
-                                     / f"{nc.stem}_overview.png")
-        figures = [overview] if overview else []
-    if figures:
-        sections.append("<h2>Figures</h2>" + "".join(_figure(p) for p in figures))
+    with tempfile.TemporaryDirectory(prefix="skisim-report-") as tmp:
+        figures = _pngs(directory)
+        if not figures:  # a run written without figures: a generic overview of its variables
+            overview = plot_run_overview(ds, Path(tmp) / f"{nc.stem}_overview.png")
+            figures = [overview] if overview else []
+        if figures:
+            sections.append("<h2>Figures</h2>" + "".join(_figure(p) for p in figures))
     variables = [[name, " x ".join(var.dims), var.attrs.get("units", ""),
                   var.attrs.get("long_name", ""),
                   _fmt(float(var.min())) if var.dtype.kind in "fiu" else "",
@@ -210,7 +211,7 @@ def _run_sections(directory: Path, nc: Path) -> tuple[str, list[str]]:
     sections.append("<h2>Variables in " + _esc(nc.name) + "</h2>" + _grid_table(
         ["name", "dims", "units", "long name", "min", "max"], variables))
     sections.append(_json_block("Config", attrs.get("config")))
-    sections.append(_provenance(attrs, command))
+    sections.insert(1, _provenance(attrs, command))
     return f"skisim {command} run: {directory.name}", sections
 
 
