@@ -80,3 +80,10 @@ def test_builtin_study_runs_through_the_runner_with_its_hook(tmp_path):
 def test_unknown_builtin_name():
     with pytest.raises(SpecError, match="built-in studies: seed001-table1"):
         load_study("seed003-table1")
+
+
+def test_slope_study_by_name_has_no_table1_hook():
+    study = load_study("seed001-slope")
+    assert study.swept == ["slope.inclination", "scenario.edge_angle"]
+    assert len(study.cases) == 12
+    assert study.postprocess is None  # the Table 1 comparison needs the stiffness axis
