@@ -78,7 +78,7 @@ def test_builtin_study_runs_through_the_runner_with_its_hook(tmp_path):
 
 
 def test_unknown_builtin_name():
-    with pytest.raises(SpecError, match="built-in studies: seed001-table1"):
+    with pytest.raises(SpecError, match="built-in studies: .*seed001-table1"):
         load_study("seed003-table1")
 
 
