@@ -1,0 +1,42 @@
+"""Physics wrapper: accessors in domain terms, divergence check with a clear message."""
+
+import math
+
+import numpy as np
+import pytest
+
+from skisim.dynamics.model import demo_ski
+from skisim.dynamics.physics import DivergenceError
+from skisim.dynamics.simulate import prepare_sledge
+from skisim.specs import Slope, Snow
+from skisim.specs.dynamics import Sledge, TurnScenario
+
+
+@pytest.fixture(scope="module")
+def sledge_physics():
+    scenario = TurnScenario(edge_angle=math.radians(35), start_angle=math.radians(39))
+    return prepare_sledge(scenario, demo_ski(), Snow(), Slope(math.radians(15)), Sledge())
+
+
+def test_accessors_speak_the_domain(sledge_physics):
+    ph = sledge_physics
+    # the frame holds the skis at 35 deg; after settling the binding segments stay there
+    np.testing.assert_allclose(ph.edge_angle(), math.radians(35), atol=math.radians(0.5))
+    assert ph.heading() == pytest.approx(math.radians(39), abs=math.radians(0.5))
+    assert ph.penetration().shape == (2, ph.xi.size)
+    assert ph.speed() == pytest.approx(0.0, abs=1e-9)       # settled and reset to rest
+    assert ph.total_mass() == pytest.approx(75 + 2 * demo_ski().mass, rel=1e-3)
+    assert "<mujoco" in ph.to_xml()
+
+
+def test_divergence_names_time_body_and_value(sledge_physics):
+    ph = sledge_physics
+    saved = ph.data.qvel.copy()
+    try:
+        ph.data.qvel[10] = 1e6
+        import mujoco
+        mujoco.mj_forward(ph.model, ph.data)
+        with pytest.raises(DivergenceError, match=r"t = .* body '.*' has speed"):
+            ph.check_divergence()
+    finally:
+        ph.data.qvel[:] = saved
