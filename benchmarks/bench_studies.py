@@ -16,6 +16,7 @@ Every run starts from an empty study directory, so all cases are computed. Worke
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import tempfile
 import time
@@ -61,26 +62,35 @@ def timed_study(study, **options) -> tuple[float, object]:
         shutil.rmtree(folder, ignore_errors=True)
 
 
+def best_of(repeat: int, function):
+    """The run with the smallest wall time of ``repeat`` runs (the machine is shared)."""
+    runs = [function() for _ in range(repeat)]
+    return min(runs, key=lambda run: run[0])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=1000)
+    parser.add_argument("--repeat", type=int, default=2, help="best of N runs of each setting")
     parser.add_argument("--dask", action="store_true", help="also time a dask LocalCluster")
     args = parser.parse_args()
 
     from skisim.studies.spec import resolve_cases, study_from_document
 
+    load_before = os.getloadavg()[0]
     study = study_from_document(sweep(args.cases), folder=EXAMPLES, origin="bench",
                                 name="bench")
     n = len(study.cases)
     start = time.perf_counter()
     configs = resolve_cases(study)
     resolve_ms = (time.perf_counter() - start) / n * 1e3
-    bare = bare_solve_seconds(configs, repeat=min(200, n))
-    print(f"statics sweep: {n} cases (Fz x k x My on examples/seed000_pressure.toml)")
+    bare = min(bare_solve_seconds(configs, repeat=min(200, n)) for _ in range(args.repeat))
+    print(f"statics sweep: {n} cases (Fz x k x My on examples/seed000_pressure.toml), "
+          f"best of {args.repeat} runs each")
     print(f"bare solve (api.run, this process):      {bare * 1e3:8.2f} ms/case")
     print(f"config resolution in the runner:         {resolve_ms:8.3f} ms/case")
 
-    wall0, result0 = timed_study(study, workers=0)
+    wall0, result0 = best_of(args.repeat, lambda: timed_study(study, workers=0))
     failed = len(result0.failures)
     overhead = wall0 / n - bare
     print(f"runner, this process (--workers 0):      {wall0 / n * 1e3:8.2f} ms/case -> "
@@ -88,7 +98,7 @@ def main() -> None:
           f" ({failed} failed)")
     rates = {}
     for workers in (1, 2):
-        wall, result = timed_study(study, workers=workers)
+        wall, result = best_of(args.repeat, lambda w=workers: timed_study(study, workers=w))
         rates[workers] = n / wall
         print(f"runner, {workers} worker process{'es' if workers > 1 else '  '}:       "
               f"{rates[workers]:8.1f} cases/s  (wall {wall:6.2f} s, batch {result.batch_size}, "
@@ -100,12 +110,15 @@ def main() -> None:
 
         with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, protocol="tcp://",
                           host="127.0.0.1", dashboard_address=None) as cluster:
-            wall, result = timed_study(study, scheduler=cluster.scheduler_address)
+            wall, result = best_of(args.repeat, lambda: timed_study(
+                study, scheduler=cluster.scheduler_address))
         print(f"runner, dask LocalCluster (2 workers):   {n / wall:8.1f} cases/s  "
-              f"(wall {wall:6.2f} s, batch {result.batch_size})")
+              f"(wall {wall:6.2f} s, batch {result.batch_size}; cluster start not included)")
     times = result0.dataset["case_wall_time_s"].values
     print(f"case wall time in the runner: median {np.median(times) * 1e3:.2f} ms, "
           f"max {times.max() * 1e3:.1f} ms")
+    print(f"load average (1 min) before / after: {load_before:.2f} / {os.getloadavg()[0]:.2f} "
+          f"on {os.cpu_count()} cores (other processes skew the scaling figures)")
 
 
 if __name__ == "__main__":
