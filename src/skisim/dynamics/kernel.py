@@ -179,7 +179,7 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
 def _make_numba_kernel():
     import numba
 
-    @numba.njit(cache=True, fastmath=False, boundscheck=False)
+    @numba.njit(cache=True, fastmath=True, boundscheck=False)
     def kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                ski_start, params, xfrc, out, scratch):
         H = params[P_HARDNESS]
