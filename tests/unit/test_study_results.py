@@ -103,3 +103,14 @@ def test_figure_kind_follows_the_grid(tmp_path):
     assert [p.name for p in plot_study(three, tmp_path / "d")] == [
         "effect_load_Fz.png", "effect_snow_k.png", "effect_load_My.png"]
     assert all(p.read_bytes()[:4] == b"\x89PNG" for p in (tmp_path / "b").iterdir())
+
+
+def test_named_axis_values_are_drawn_as_categories(tmp_path):
+    _, ds = _assembled({"ski.preset": ["xt165", "carver170"], "load.Fz": [1500.0, 2500.0]})
+    assert list(ds["ski.preset"].values) == ["xt165", "xt165", "carver170", "carver170"]
+    paths = plot_study(ds, tmp_path)
+    assert [p.name for p in paths] == ["heatmap_ski_preset_load_Fz.png", "lines_load_Fz.png"]
+    from skisim.plots.study import axis_positions
+
+    positions, names = axis_positions(ds["ski.preset"].values)
+    assert names == ["xt165", "carver170"] and list(positions) == [0.0, 0.0, 1.0, 1.0]

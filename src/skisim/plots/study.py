@@ -88,12 +88,29 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
+def axis_positions(values) -> tuple[np.ndarray, list | None]:
+    """x positions of swept values: the numbers themselves, or 0, 1, ... for names (presets).
+
+    Returns the positions and, for names, the tick labels in order of first appearance.
+    """
+    values = np.asarray(values)
+    if values.dtype.kind in "fiu":
+        return values.astype(float), None
+    names = list(dict.fromkeys(str(v) for v in values.tolist()))
+    return np.array([names.index(str(v)) for v in values.tolist()], dtype=float), names
+
+
+def _categorical_ticks(ax, names: list | None) -> None:
+    if names is not None:
+        ax.set_xticks(range(len(names)), names, rotation=30, fontsize="x-small")
+
+
 def plot_lines(ds, key: str, metrics: list[str], path: Path, group_key: str | None = None
                ) -> Path:
     """Line plots of each metric against swept ``key`` (one line per ``group_key`` value)."""
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x = ds[key].values
+    x, names = axis_positions(ds[key].values)
     groups = [(None, np.ones(x.shape, dtype=bool))]
     if group_key is not None:
         values = ds[group_key].values
@@ -105,6 +122,7 @@ def plot_lines(ds, key: str, metrics: list[str], path: Path, group_key: str | No
             label = None if value is None else f"{group_key} = {value:.4g}" if isinstance(
                 value, float) else f"{group_key} = {value}"
             ax.plot(x[mask][order], y[mask][order], marker="o", label=label)
+        _categorical_ticks(ax, names)
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
         ax.grid(True, alpha=0.3)
@@ -144,9 +162,10 @@ def plot_scatter(ds, key: str, metrics: list[str], path: Path) -> Path:
     """Every case's metric against swept ``key`` (for samples and grids of more than 2-D)."""
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x = ds[key].values
+    x, names = axis_positions(ds[key].values)
     for ax, name in zip(axes, metrics, strict=True):
         ax.plot(x, ds[name].values.astype(float), "o", alpha=0.6, markersize=4)
+        _categorical_ticks(ax, names)
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
         ax.grid(True, alpha=0.3)
@@ -162,7 +181,7 @@ def plot_main_effects(ds, key: str, metrics: list[str], path: Path) -> Path:
     """
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x = ds[key].values
+    x, names = axis_positions(ds[key].values)
     levels = np.array(sorted(set(x.tolist())))
     for ax, name in zip(axes, metrics, strict=True):
         y = ds[name].values.astype(float)
@@ -174,6 +193,7 @@ def plot_main_effects(ds, key: str, metrics: list[str], path: Path) -> Path:
         mean, low, high = np.array(stats).T
         ax.fill_between(levels, low, high, alpha=0.25, label="range over the other keys")
         ax.plot(levels, mean, marker="o", label="mean")
+        _categorical_ticks(ax, names)
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
         ax.grid(True, alpha=0.3)
@@ -208,7 +228,8 @@ def plot_study(ds, out_dir: str | Path, metrics: list[str] | None = None) -> lis
     if not names:
         return []
     keys, shape, kinds = _grid(ds)
-    numeric = [[k for k in dim if ds[k].dtype.kind in "fiu"] for dim in keys]
+    # per grid dimension its keys, numeric ones first (a zipped group is drawn against its first)
+    numeric = [sorted(dim, key=lambda k: ds[k].dtype.kind not in "fiu") for dim in keys]
     paths: list[Path] = []
     grid_like = kinds and "sample" not in kinds
     for part, chunk in enumerate(_chunks(names)):
