@@ -47,6 +47,7 @@ def traverse_angle(heading, direction):
 
 BETA_START = math.radians(45.0)
 BETA_END = math.radians(135.0)
+REVERSAL = math.radians(10.0)
 
 
 def segment_turns(vx, vy, first_direction=None, beta_start=BETA_START, beta_end=BETA_END):
@@ -72,6 +73,8 @@ def segment_turns(vx, vy, first_direction=None, beta_start=BETA_START, beta_end=
     Turn k of direction d_k starts at the end of turn k - 1 (or at the first sample with
     beta >= beta_start) and ends at the first later sample with beta_k >= beta_end; the next
     turn has d_{k+1} = -d_k, so that beta_{k+1} = pi - beta_k = beta_start at the switch.
+    A turn that reverses past the fall line before reaching beta_end (beta falls 10 deg below
+    its running maximum) ends at that maximum and is not ``completed``.
     """
     phi = heading_angle(vx, vy)
     n = phi.size
@@ -92,9 +95,17 @@ def segment_turns(vx, vy, first_direction=None, beta_start=BETA_START, beta_end=
         beta = traverse_angle(phi, d)
         ahead = np.nonzero(beta[i + 1:] >= beta_end)[0]
         stop = i + 1 + int(ahead[0]) if ahead.size else n
-        turns.append({"start": i, "stop": stop, "direction": d,
-                      "completed": bool(ahead.size), "beta": beta[i:stop]})
-        if not ahead.size:
+        completed = bool(ahead.size)
+        if not completed:
+            # a turn that reverses before beta_end: it ends at its largest beta once beta has
+            # fallen REVERSAL below it, past the fall line
+            run_max = np.maximum.accumulate(beta[i:])
+            back = np.nonzero((run_max > 0.5 * np.pi) & (beta[i:] < run_max - REVERSAL))[0]
+            if back.size:
+                stop = i + int(np.argmax(beta[i:i + int(back[0]) + 1]))
+        turns.append({"start": i, "stop": stop, "direction": d, "completed": completed,
+                      "beta": beta[i:stop]})
+        if stop >= n:
             break
         i = stop
         d = -d

@@ -61,7 +61,7 @@ def program_vector(program: EdgeProgram, sidecut_radius: float) -> np.ndarray:
     p[PR_SERVO_MAX] = program.servo_max_torque
     p[PR_SERVO_ZERO] = program.servo_zero_angle
     p[PR_SIDECUT_RADIUS] = sidecut_radius
-    p[PR_MAX_ANGLE] = math.radians(85.0)
+    p[PR_MAX_ANGLE] = program.max_edge_angle
     p[PR_SERVO_ANGLE_GAIN] = program.servo_angle_gain
     return p
 
@@ -114,7 +114,8 @@ def initial_state(program: EdgeProgram, first_turn: str) -> np.ndarray:
     st[ST_PHASE] = 0.0
     st[ST_CHANGE_T0] = -1.0e9
     st[ST_SERVO_UNTIL] = program.servo_after
-    left, right = turn_edge_angles(0, d, program.outer, program.inner, program.growth)
+    left, right = turn_edge_angles(0, d, program.outer, program.inner, program.growth,
+                                   program.max_edge_angle)
     st[ST_LEFT] = left
     st[ST_RIGHT] = right
     st[ST_FROM_LEFT] = left
@@ -286,9 +287,11 @@ def driving_targets(left, right, com_height, stance_width, leg_extension, max_le
     (roll hinge angle -theta_m: a rotation about +x lifts the left side). Each shank hinge
     adds -(theta_i - theta_m). The skis hang at y_i = +-w/2 in the skier frame; both bases
     touch a snow plane at depth H below the CoM when the legs have the lengths
-    L_i = (H - y_i sin theta_m) / cos theta_m, with H = h (leg extension on, the CoM moves
+    L_i = H / cos theta_m - y_i tan theta_m, with H = h (leg extension on, the CoM moves
     parallel to the snow through the edge change) or L_i = h - y_i tan theta_m (fixed mean
-    leg). The factor 1 / cos theta_m is capped at ``max_leg_factor``.
+    leg). The factor 1 / cos theta_m of the common part is capped at ``max_leg_factor``
+    (the CoM then sinks); the difference +-(w/2) tan theta_m that keeps both skis on the snow
+    is not.
     """
     mean = 0.5 * (left + right)
     out[0] = -mean
@@ -296,7 +299,7 @@ def driving_targets(left, right, com_height, stance_width, leg_extension, max_le
     out[2] = -(right - mean)
     c = math.cos(mean)
     inv = 1.0 / c if c > 1.0 / max_leg_factor else max_leg_factor
-    t = math.sin(mean) * inv
+    t = math.tan(mean)
     half = 0.5 * stance_width
     if leg_extension > 0.5:
         out[3] = com_height * inv - half * t - com_height

@@ -55,7 +55,8 @@ __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simula
 STATUS_COMPLETED = "completed"
 SIDES = ("left", "right")
 CARRIER_JOINTS = ("skier_x", "skier_y", "skier_z", "skier_yaw", "skier_pitch", "skier_roll")
-FALL_ANGLE = math.radians(60.0)     # |skier axis from the snow normal - programmed lean| > this
+FALL_ANGLE = math.radians(60.0)     # |skier axis from the snow normal - lean| > this: fallen
+AIRBORNE_TIME = 0.3                 # s: both skis off the snow longer than this ends the run
 
 
 def default_skier_solver(**changes) -> DynamicsSolver:
@@ -600,6 +601,7 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
     status, message = STATUS_COMPLETED, ""
     update = _progress(progress, scenario.duration)
     run0 = _time.perf_counter()
+    airborne = 0
     try:
         for _ in range(n_records):
             steps = per_record
@@ -619,8 +621,10 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
             if ph.time > 0.5 and ph.speed() < 0.05:
                 status, message = "stopped", f"speed below 0.05 m/s at t = {ph.time:.2f} s"
                 break
-            if rec.k["normal_total"][i].sum() <= 0.0 and ph.time > 0.2:
-                status, message = "airborne", f"both skis off the snow at t = {ph.time:.2f} s"
+            airborne = airborne + 1 if rec.k["normal_total"][i].sum() <= 0.0 else 0
+            if airborne * solver.record_interval > AIRBORNE_TIME:
+                status, message = "airborne", (f"both skis off the snow for {AIRBORNE_TIME} s "
+                                               f"at t = {ph.time:.2f} s")
                 break
     except DivergenceError as exc:
         status, message = "diverged", str(exc)

@@ -63,11 +63,15 @@ class Skier:
     stand_height : float
         Height of the boot sole's joints above the ski base (binding plate + sole). [m]
     part_mass : float
-        Mass given to each "weightless" part (shank with boot sole, heel piece), which MuJoCo
-        needs on every jointed body; taken off the skier body so the total stays ``mass``. [kg]
+        Mass given to each "weightless" part (shank with boot sole, toe piece, heel piece),
+        which MuJoCo needs on every jointed body; taken off the skier body so the total stays
+        ``mass``. Not negligible for the binding's stiffness: MuJoCo's soft equality
+        constraints are as stiff as the effective mass they act on, so 0.01 kg parts make the
+        binding 3 % softer than 0.2 kg ones, while 0.2 and 0.5 kg agree to 0.3 %
+        (``tests/unit/test_skier_binding.py``). [kg]
     part_armature : float
         Armature of the joints of the weightless parts (regularises their near-zero inertia).
-        [kg m^2]
+        [kg m^2] (slides: [kg])
     drag_area : float
         C_d A of the skier (seed 002: 0.6 m^2). [m^2]
     leg_extension : bool
@@ -85,11 +89,11 @@ class Skier:
     mounting_xi: float | None = None
     boot_sole_length: float = 0.30
     stand_height: float = 0.03
-    part_mass: float = 0.05
-    part_armature: float = 1.0e-3
+    part_mass: float = 0.2
+    part_armature: float = 1.0e-2
     drag_area: float = 0.6
     leg_extension: bool = True
-    max_leg_factor: float = 1.6
+    max_leg_factor: float = 2.0
 
     def __post_init__(self):
         object.__setattr__(self, "mass", _pos("skier.mass", self.mass))
@@ -152,6 +156,10 @@ class EdgeProgram:
     servo_zero_angle : float
         Edge angle below which the target yaw rate fades linearly to zero (the target's sign
         follows the mean edge angle). [rad]
+    max_edge_angle : float
+        Cap of the growing edge angles. The seed's runs had at most 5 turns (58.6 deg outer);
+        the model's skier falls in a sixth turn at 64.4 deg, so the default caps at 60 deg.
+        [rad]
     """
 
     outer: float = math.radians(40.0)
@@ -159,13 +167,14 @@ class EdgeProgram:
     growth: float = 1.10
     beta_start: float = math.radians(45.0)
     beta_end: float = math.radians(135.0)
-    change_beta: float = math.radians(130.0)
+    change_beta: float = math.radians(135.0)
     change_duration: float = 0.6
     servo_gain: float = 300.0
     servo_angle_gain: float = 1500.0
     servo_after: float = 0.3
     servo_max_torque: float = 600.0
     servo_zero_angle: float = math.radians(5.0)
+    max_edge_angle: float = math.radians(60.0)
 
     def __post_init__(self):
         for name in ("outer", "inner"):
@@ -194,11 +203,16 @@ class EdgeProgram:
             object.__setattr__(self, name, _pos(f"program.{name}", getattr(self, name), True))
         object.__setattr__(self, "servo_zero_angle",
                            _pos("program.servo_zero_angle", self.servo_zero_angle))
+        v = _finite("program.max_edge_angle", self.max_edge_angle)
+        if not 0 < v < math.pi / 2:
+            raise SpecError("program.max_edge_angle", f"{math.degrees(v):g} deg",
+                            "must lie in (0, 90) deg")
+        object.__setattr__(self, "max_edge_angle", v)
 
     def turn_angles(self, k: int) -> tuple[float, float]:
         """(outer, inner) edge angles of turn ``k`` (0-based). [rad]"""
         f = self.growth ** k
-        return min(self.outer * f, math.radians(85.0)), min(self.inner * f, math.radians(85.0))
+        return min(self.outer * f, self.max_edge_angle), min(self.inner * f, self.max_edge_angle)
 
 
 @dataclass(frozen=True)
