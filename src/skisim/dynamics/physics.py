@@ -158,11 +158,13 @@ class SkiPhysics:
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         if self._kernel is not None and self.snow is not None:
             k = self._kernel
-            args = (self.body_rootid, self.sub_int, self.sub_float, self.ski_start, self.params)
+            # MjData's array attributes are views of fixed memory: take them once
+            args = (d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid,
+                    self.sub_int, self.sub_float, self.ski_start, self.params, d.xfrc_applied,
+                    self.out, self.scratch)
             for _ in range(n):
                 step1(m, d)
-                k(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, *args, d.xfrc_applied,
-                  self.out, self.scratch)
+                k(*args)
                 step2(m, d)
         else:
             for _ in range(n):
