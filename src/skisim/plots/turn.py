@@ -46,10 +46,12 @@ def plot_track(ds, summary: dict, path=None):
         ax.plot(y[sel], x[sel], color="tab:orange", lw=3, alpha=0.5, label="fitted part")
     r = summary.get("turn_radius_m")
     if r and np.isfinite(r):
-        phi = np.linspace(0, 2 * np.pi, 400)
-        ax.plot(summary["turn_centre_y_m"] + r * np.sin(phi),
-                summary["turn_centre_x_m"] + r * np.cos(phi), "--", color="tab:blue", lw=1,
+        xc, yc = summary["turn_centre_x_m"], summary["turn_centre_y_m"]
+        ang = np.unwrap(np.arctan2(y - yc, x - xc))          # the track's span on the circle
+        phi = np.linspace(ang.min() - 0.3, ang.max() + 0.3, 300)
+        ax.plot(yc + r * np.sin(phi), xc + r * np.cos(phi), "--", color="tab:blue", lw=1,
                 label=f"least-squares circle r = {r:.2f} m")
+        ax.plot([yc], [xc], "+", color="tab:blue")
     marks = np.arange(0, ds["time"].values[-1] + 1e-9, 1.0)
     idx = np.searchsorted(ds["time"].values, marks).clip(0, x.size - 1)
     ax.plot(y[idx], x[idx], "o", ms=3, color="k")
