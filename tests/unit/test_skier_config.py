@@ -1,0 +1,39 @@
+"""Config -> specs of the skier (the resolved dict the CLI hands to run_skier_case)."""
+
+import math
+
+import pytest
+
+from skisim.io.skier_config import specs_from_config
+from skisim.specs import SpecError
+
+
+def _cfg(**changes):
+    cfg = {"ski": {"preset": "xt165"},
+           "snow": {"hardness": 1e7, "shear_strength": 3.0e4, "mu0": 0.08, "mu1": 0.004},
+           "slope": {"inclination": math.radians(15.0)},
+           "scenario": {"model": "skier", "duration": 2.0, "v0": 6.0},
+           "skier": {"mass": 73.0, "drag_area": 0.6},
+           "program": {"outer": math.radians(40.0), "inner": math.radians(32.0)}}
+    for key, value in changes.items():
+        section, name = key.split("__")
+        cfg[section][name] = value
+    return cfg
+
+
+def test_specs_from_config_maps_every_section():
+    specs = specs_from_config(_cfg(scenario__stiffness_scale=1.2))
+    assert specs["ski"].name == "xt165"
+    assert specs["snow"].shear_strength == 3.0e4
+    assert specs["slope"].inclination == pytest.approx(math.radians(15.0))
+    assert specs["scenario"].duration == 2.0 and specs["scenario"].stiffness_scale_EI == 1.2
+    assert specs["skier"].drag_area == 0.6
+    assert specs["program"].outer == pytest.approx(math.radians(40.0))
+    assert specs["solver"].segment_layout == "shovel" and specs["solver"].segments == 19
+
+
+def test_bad_values_name_the_field():
+    with pytest.raises(SpecError, match="scenario.first_turn"):
+        specs_from_config(_cfg(scenario__first_turn="up"))
+    with pytest.raises(SpecError, match="skier.mass"):
+        specs_from_config(_cfg(skier__mass=-1.0))
