@@ -1,0 +1,48 @@
+"""Wall time of seed 002's 13 s skier run (issue 4 sec 5: goal >= 3x faster than real time).
+
+Prints the wall time of the settle phase and of the run, the speed factor (simulated / wall
+seconds), and the split between MuJoCo's step and the compiled per-step call.
+Run: /work/venv/bin/python benchmarks/bench_skier.py [duration_s]
+"""
+
+import math
+import sys
+import time
+
+import mujoco
+
+from skisim.analysis.sequence import sequence_summary
+from skisim.data import ski_preset
+from skisim.dynamics.skier import launch_skier, prepare_skier, simulate_sequence
+from skisim.specs import Slope, Snow
+from skisim.specs.skier import SequenceScenario
+
+
+def main(duration=13.0):
+    ski = ski_preset("xt165")
+    snow = Snow(hardness=1e7, shear_strength=3.0e4, mu0=0.08, mu1=0.004)
+    simulate_sequence(ski, snow, scenario=SequenceScenario(duration=0.05))   # compile
+    ds = simulate_sequence(ski, snow, scenario=SequenceScenario(duration=duration))
+    s = sequence_summary(ds)
+    run = ds.attrs["run_wall_time_s"]
+    print(f"13 s skier run: status {s['status']}, {s['turn_count']} turns")
+    print(f"  settle {ds.attrs['settle_wall_time_s']:.2f} s wall, run {run:.2f} s wall for "
+          f"{s['simulated_s']:.2f} s simulated: {s['simulated_s'] / run:.2f}x real time")
+    ph = prepare_skier(ski, snow, Slope(math.radians(15.0)))
+    launch_skier(ph, 6.0)
+    n = 2000
+    t0 = time.perf_counter()
+    ph.step(n)
+    full = (time.perf_counter() - t0) / n
+    m, d = ph.model, ph.data
+    t0 = time.perf_counter()
+    for _ in range(n):
+        mujoco.mj_step(m, d)
+    engine = (time.perf_counter() - t0) / n
+    print(f"  per step: {full * 1e6:.0f} us (mj_step alone {engine * 1e6:.0f} us, "
+          f"program + snow kernel + call overhead {(full - engine) * 1e6:.0f} us); "
+          f"nv = {m.nv}, equality rows = {d.nefc}")
+
+
+if __name__ == "__main__":
+    main(float(sys.argv[1]) if len(sys.argv) > 1 else 13.0)
