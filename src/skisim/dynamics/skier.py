@@ -112,7 +112,8 @@ def _joint_equality(spec, name, joint, solref):
 
 
 def build_skier(ski: Ski, skier: Skier, inclination: float, solver: DynamicsSolver | None = None,
-                contact: ContactSettings | None = None, binding: str = "free") -> SkierModel:
+                contact: ContactSettings | None = None, binding: str = "free",
+                constraint_solver: str = "pgs") -> SkierModel:
     """The skier-ski system as an ``MjSpec`` (module docstring).
 
     Parameters
@@ -127,7 +128,9 @@ def build_skier(ski: Ski, skier: Skier, inclination: float, solver: DynamicsSolv
         Numerical settings and contact-law choices.
     binding : str
         "free" (spherical toe + translational heel: the ski bends under the boot) or "rigid"
-        (the boot sole clamps the ski over its length: for comparison only).
+        (the ski's mounting segment fixed to the shank: for comparison only).
+    constraint_solver : str
+        MuJoCo's constraint solver: "pgs" (default, fastest here), "cg" or "newton".
 
     Returns
     -------
@@ -137,8 +140,15 @@ def build_skier(ski: Ski, skier: Skier, inclination: float, solver: DynamicsSolv
     contact = contact or ContactSettings()
     if binding not in ("free", "rigid"):
         raise SpecError("skier.binding", binding, "must be 'free' or 'rigid'")
+    if constraint_solver not in ("pgs", "cg", "newton"):
+        raise SpecError("solver.constraint_solver", constraint_solver,
+                        "must be 'pgs', 'cg' or 'newton'")
     a = inclination
     spec = _new_spec(solver, (GRAVITY * math.sin(a), 0.0, -GRAVITY * math.cos(a)))
+    # the 17 equality rows are solved in the constraint space: PGS costs 42 us per step here
+    # against Newton's 77 us and gives the same trajectory (docs/theory/skier.md)
+    spec.option.solver = {"pgs": mujoco.mjtSolver.mjSOL_PGS, "cg": mujoco.mjtSolver.mjSOL_CG,
+                          "newton": mujoco.mjtSolver.mjSOL_NEWTON}[constraint_solver]
     xm = mounting_xi(ski, skier)
     toe_xi = xm + skier.boot_sole_length / 2
     heel_xi = xm - skier.boot_sole_length / 2
@@ -310,7 +320,9 @@ class SkierPhysics(SkiPhysics):
             return super().step(n)
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         f = self._step_fn
-        dt = m.opt.timestep
+        # targets for the next step, led by the equality constraints' ramp lag 2 tc (critically
+        # damped, tc = solref[0] = 2 dt): the hinges then track the program without lag
+        lead = m.opt.timestep + 2.0 * m.eq_solref[self.target_eq[0], 0]
         args = (self.body_rootid, self.sub_int, self.sub_float, self.ski_start, self.params)
         use_snow = self.snow is not None
         eq, qfrc = m.eq_data, d.qfrc_applied
@@ -318,7 +330,7 @@ class SkierPhysics(SkiPhysics):
         tg = self.targets
         for _ in range(n):
             step1(m, d)
-            f(d.time + dt, d.qpos, d.qvel, eq, qfrc, ci, pv, st, lp, tg, d.xpos, d.xmat,
+            f(d.time + lead, d.qpos, d.qvel, eq, qfrc, ci, pv, st, lp, tg, d.xpos, d.xmat,
               d.xipos, d.cvel, d.subtree_com, *args, d.xfrc_applied, self.out, self.scratch,
               use_snow)
             step2(m, d)
@@ -469,7 +481,7 @@ def launch_skier(ph: SkierPhysics, v0: float, start_yaw_rate: bool = True):
 # ---------------------------------------------------------------------- recording
 _SCALARS = ("time", "x", "y", "z", "vx", "vy", "vz", "com_x", "com_y", "com_z", "yaw",
             "yaw_rate", "pitch", "roll", "leg", "beta", "turn", "direction", "phase",
-            "servo_torque", "target_yaw_rate", "roll_torque")
+            "servo_torque", "target_yaw_rate", "roll_torque", "drive_error")
 _PER_SKI = ("edge_angle", "edge_target", "track_x", "track_y", "shank_torque", "leg_force",
             "normal_total", "lateral_total")
 
@@ -510,6 +522,12 @@ class _Recorder:
         s["phase"][i] = st[prog.ST_PHASE]
         s["servo_torque"][i] = st[prog.ST_SERVO_TORQUE]
         s["target_yaw_rate"][i] = st[prog.ST_TARGET_YAW_RATE]
+        joints = np.r_[q[ph.carrier_qadr[5]], q[ph.shank_qadr]]
+        now = np.zeros(5)
+        lp = ph.leg_params
+        prog.driving_targets(*prog.program_angles_at(d.time, ph.program_vec, st), lp[0], lp[1],
+                             lp[2], lp[3], now)
+        s["drive_error"][i] = np.abs(joints - now[:3]).max()
         ct = ph.constraint_torques()
         s["roll_torque"][i] = ct[0]
         k["leg_force"][i] = ct[3:5]
@@ -666,6 +684,8 @@ def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, con
         "servo_torque": ("N m", "yaw servo torque about the snow normal"),
         "target_yaw_rate": ("rad/s", "yaw rate the servo steers to"),
         "roll_torque": ("N m", "torque of the roll driving constraint"),
+        "drive_error": ("rad", "largest deviation of the roll and shank hinges from the "
+                        "program's targets at the same time"),
     }
     data_vars = {name: var(s[name][:n], T, *meta[name]) for name in meta}
     data_vars["speed"] = var(np.hypot(np.hypot(s["vx"][:n], s["vy"][:n]), s["vz"][:n]), T,
@@ -693,15 +713,21 @@ def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, con
     for name, (u, ln) in per_sub.items():
         data_vars[name] = var(f[name][:n], TSX, u, ln)
     data_vars["bend_angle"] = var(rec.bend[:n], ("time", "ski", "joint"), "rad",
-                                  "bending hinge angle minus its unloaded reference")
+                                  "bending of the segment ahead relative to the one behind, "
+                                  "minus the unloaded shape")
     data_vars["twist_angle"] = var(rec.twist[:n], ("time", "ski", "joint"), "rad",
-                                   "torsion hinge angle")
+                                   "twist of the segment ahead relative to the one behind")
     chain = ph.layout.chains[0]
     joint_xi = np.array([chain.bounds[i] if i > chain.binding_segment else chain.bounds[i + 1]
                          for i in _chain_order(chain)])
     order = np.argsort(joint_xi)
+    # add_ski_chain measures a rear hinge as the rear segment relative to the one ahead of
+    # it: flip those so that every angle is (segment ahead) - (segment behind), one sign
+    # convention for the curvature and the twist along the whole ski
+    sign = np.array([1.0 if i > chain.binding_segment else -1.0 for i in _chain_order(chain)])
     for name in ("bend_angle", "twist_angle"):
-        data_vars[name] = xr.Variable(data_vars[name].dims, data_vars[name].values[:, :, order],
+        values = data_vars[name].values * sign
+        data_vars[name] = xr.Variable(data_vars[name].dims, values[:, :, order],
                                       data_vars[name].attrs)
     ds = xr.Dataset(data_vars, coords={
         "time": var(s["time"][:n], T, "s", "time after the launch"),
