@@ -24,13 +24,11 @@ def _first_turn(ds):
     return turn, turn_metrics(ds, turn)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 10.73 m vs Howe 9.77 m for the model's 2 mm "
-                   "penetration (+9.8 %, slip angle 1.2 deg): the skier carves wider than Howe "
-                   "on hard snow; cause not found yet (issue 4 report)")
-def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(ski):
-    # H 10x and p* 33x seed 002's snow, both skis at 35 deg, no edge change within 2.3 s;
-    # loading everywhere (the unloading rule unloads the forebody behind the deeper shovel
-    # on hard snow, docs/theory/sledge.md)
+@pytest.fixture(scope="module")
+def hard_snow_turn(ski):
+    """A steady turn on H 10x and p* 33x seed 002's snow, both skis at 35 deg, 2.3 s (no edge
+    change); loading everywhere (the unloading rule unloads the forebody behind the deeper
+    shovel on hard snow, docs/theory/sledge.md)."""
     snow = Snow(hardness=1e8, shear_strength=1e6, mu0=0.08, mu1=0.004)
     theta = math.radians(35.0)
     program = EdgeProgram(outer=theta, inner=theta)
@@ -39,13 +37,31 @@ def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(ski):
     assert ds.attrs["status"] == "completed"
     turn, m = _first_turn(ds)
     assert m["beta_range_deg"][1] > 119           # the 60-120 deg window was reached
+    return ds, theta, m
+
+
+def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
+    ds, theta, m = hard_snow_turn
+    # carved: the trajectory is a circle to 1 cm and its radius is the radius of the loaded
+    # ski's bent edge projected on the snow, 1/r_e = cos(theta)/r_s + sin(theta)/R_b
+    # (measured 10.725 vs 10.694 m: 0.3 %; 2 % allows for the window-mean R_b)
+    assert m["max_deviation_m"] < 0.01
+    assert m["mean_radius_m"] == pytest.approx(m["edge_radius_loaded_m"], rel=0.02)
+    assert m["slip_angle_mean_deg"] < 2.0
+
+
+@pytest.mark.xfail(strict=True, reason="measured 10.73 m vs Howe 9.77 m for the model's 1.8 mm "
+                   "mean penetration (+9.8 %): the ski bends to R_b = 20.5 m, not Howe's "
+                   "r_s / tan(theta) = 17.9 m, also at H = 1e9 N/m^3; F_SS (575 N) does not "
+                   "balance F_L (352 N) in the middle; cause not found yet (issue 4 report)")
+def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
+    ds, theta, m = hard_snow_turn
     r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, m["mean_penetration_m"],
                             ds.attrs["sidecut_depth_m"]))
     # issue 4 sec 4: within 5 % of the Howe radius for the model's penetration
     assert m["mean_radius_m"] == pytest.approx(r_h, rel=0.05)
     # lateral balance in the middle of the turn (beta 80-100 deg): F_L = F_SS within 10 %
-    # (F_L is seed 002's quasi-static eq 7 with the fitted radius; the skis' own inertia and
-    # the radius's variation along the arc are not in it)
+    # (F_L is seed 002's quasi-static eq 7 with the fitted radius)
     assert m["shear_force_middle_N"] == pytest.approx(m["lateral_demand_middle_N"], rel=0.10)
 
 
