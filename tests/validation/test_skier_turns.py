@@ -48,21 +48,22 @@ def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
     assert m["max_deviation_m"] < 0.01
     assert m["mean_radius_m"] == pytest.approx(m["edge_radius_loaded_m"], rel=0.02)
     assert m["slip_angle_mean_deg"] < 2.0
+    # lateral balance in the middle of the turn (beta 80-100 deg): F_L (seed 002 eq 7 for the
+    # CoM's path) = F_SS (eq 8) within 10 % (the skis' and legs' own accelerations are not in
+    # eq 7)
+    assert m["shear_force_middle_N"] == pytest.approx(m["lateral_demand_middle_N"], rel=0.10)
 
 
 @pytest.mark.xfail(strict=True, reason="measured 10.73 m vs Howe 9.77 m for the model's 1.8 mm "
                    "mean penetration (+9.8 %): the ski bends to R_b = 20.5 m, not Howe's "
-                   "r_s / tan(theta) = 17.9 m, also at H = 1e9 N/m^3; F_SS (575 N) does not "
-                   "balance F_L (352 N) in the middle; cause not found yet (issue 4 report)")
+                   "r_s / tan(theta) = 17.9 m, also at H = 1e9 N/m^3; cause not found yet "
+                   "(issue 4 report)")
 def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
     ds, theta, m = hard_snow_turn
     r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, m["mean_penetration_m"],
                             ds.attrs["sidecut_depth_m"]))
     # issue 4 sec 4: within 5 % of the Howe radius for the model's penetration
     assert m["mean_radius_m"] == pytest.approx(r_h, rel=0.05)
-    # lateral balance in the middle of the turn (beta 80-100 deg): F_L = F_SS within 10 %
-    # (F_L is seed 002's quasi-static eq 7 with the fitted radius)
-    assert m["shear_force_middle_N"] == pytest.approx(m["lateral_demand_middle_N"], rel=0.10)
 
 
 def test_lower_shear_strength_gives_a_larger_radius(ski):

@@ -14,9 +14,10 @@ nothing here knows about MuJoCo. Definitions (``docs/theory/skier.md``, section 
   force in the window; torsion twist: the sum of the torsion hinge angles between the contact
   points; radius of the bent edge projected on the snow:
   1 / r_e = cos(theta) / r_s + sin(theta) / R_b (Howe's edge geometry, theory doc);
-- lateral balance (seed 002 eq 7) F_L = m v^2 / r - m g sin(alpha) cos(beta) against the
+- lateral balance (seed 002 eq 7) F_L = m v^2 / r - m g sin(alpha) cos(beta), with r and v
+  of the system CoM's path (which runs about h sin(theta) inside the skis' track), against the
   snow's shear force F_SS = sum of the sub-segments' shear forces towards the turn centre
-  (eq 8) and its capacity p* sum e L.
+  (eq 8; averaged over the steps of each record interval) and its capacity p* sum e L.
 """
 
 from __future__ import annotations
@@ -247,9 +248,15 @@ def turn_metrics(ds, turn: dict, window_deg=WINDOW_DEG) -> dict:
     # lateral balance
     mass = float(a["total_mass_kg"])
     alpha = float(a["slope_inclination_rad"])
-    F_L = lateral_force_demand(mass, speed, fit["radius"], alpha, beta)
-    lateral = ds["lateral_force"].values[sl].astype(float)          # time, ski, xi
-    F_SS = -turn["direction"] * lateral.sum(axis=(1, 2))
+    # eq 7 for the CoM: its own path radius (the leaning CoM runs h sin(theta) inside the
+    # skis' track) and its speed
+    com_fit = turn_radius_fit(ds["com_x"].values[sl], ds["com_y"].values[sl], beta, window_deg)
+    out["com_radius_m"] = com_fit["radius"]
+    F_L = lateral_force_demand(mass, speed, com_fit["radius"], alpha, beta)
+    if "lateral_mean" in ds:            # step-averaged over the record interval
+        F_SS = -turn["direction"] * ds["lateral_mean"].values[sl].sum(axis=1)
+    else:
+        F_SS = -turn["direction"] * ds["lateral_force"].values[sl].astype(float).sum(axis=(1, 2))
     pen = ds["penetration"].values[sl].astype(float)
     L = ds["sub_segment_length"].values
     capacity = float(a["shear_strength_pa"]) * (pen * L).sum(axis=(1, 2))

@@ -229,13 +229,14 @@ def _make_step():
 
     contact = kn.get_numba_kernel()
     evaluate = prog.compiled_evaluate()
+    O_LATERAL, O_NORMAL = kn.O_LATERAL, kn.O_NORMAL
     targets = prog.compiled_driving_targets()
 
     @numba.njit(cache=False)
     def control_and_contact(t_next, qpos, qvel, eq_data, qfrc_applied, ctrl_index, program, state,
                             leg_params, tgt, xpos, xmat, xipos, cvel, subtree_com, body_rootid,
                             sub_int, sub_float, ski_start, params, xfrc, out, scratch,
-                            use_snow):
+                            use_snow, acc):
         evaluate(t_next, qvel[ctrl_index[0]], qvel[ctrl_index[1]], qpos[ctrl_index[8]],
                  qvel[ctrl_index[2]], program, state)
         targets(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[0], leg_params[1],
@@ -246,6 +247,17 @@ def _make_step():
         if use_snow:
             contact(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                     ski_start, params, xfrc, out, scratch)
+            # step sums of each ski's total lateral and normal force (the recorder averages
+            # them over its interval: the shear ramp chatters from step to step)
+            for i in range(ski_start.shape[0] - 1):
+                lat = 0.0
+                nor = 0.0
+                for k in range(ski_start[i], ski_start[i + 1]):
+                    lat += out[k, O_LATERAL]
+                    nor += out[k, O_NORMAL]
+                acc[i, 0] += lat
+                acc[i, 1] += nor
+            acc[0, 2] += 1.0
 
     return control_and_contact
 
@@ -290,6 +302,7 @@ class SkierPhysics(SkiPhysics):
         self.leg_params = np.array([skier.com_height, skier.stance_width,
                                     1.0 if skier.leg_extension else 0.0, skier.max_leg_factor])
         self.targets = np.zeros(5)
+        self.force_sums = np.zeros((2, 3))     # per ski: sum of lateral, normal; step count
         self.skier_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "skier")
         # the segment holding the mounting point (edge angle) and the 10th segment (track)
         bounds = model.layout.chains[0].bounds
@@ -328,11 +341,12 @@ class SkierPhysics(SkiPhysics):
         eq, qfrc = m.eq_data, d.qfrc_applied
         ci, pv, st, lp = self.ctrl_index, self.program_vec, self.state, self.leg_params
         tg = self.targets
+        acc = self.force_sums
         for _ in range(n):
             step1(m, d)
             f(d.time + lead, d.qpos, d.qvel, eq, qfrc, ci, pv, st, lp, tg, d.xpos, d.xmat,
               d.xipos, d.cvel, d.subtree_com, *args, d.xfrc_applied, self.out, self.scratch,
-              use_snow)
+              use_snow, acc)
             step2(m, d)
 
     # -------------------------------------------------------------- accessors
@@ -483,6 +497,7 @@ _SCALARS = ("time", "x", "y", "z", "vx", "vy", "vz", "com_x", "com_y", "com_z", 
             "yaw_rate", "pitch", "roll", "leg", "beta", "turn", "direction", "phase",
             "servo_torque", "target_yaw_rate", "roll_torque", "drive_error")
 _PER_SKI = ("edge_angle", "edge_target", "track_x", "track_y", "shank_torque", "leg_force",
+            "lateral_mean", "normal_mean",
             "normal_total", "lateral_total")
 
 
@@ -546,6 +561,11 @@ class _Recorder:
         f["local_edge_angle"][i] = ph.local_edge_angle()
         k["normal_total"][i] = normal.sum(axis=1)
         k["lateral_total"][i] = lateral.sum(axis=1)
+        sums = ph.force_sums
+        steps = sums[0, 2]
+        k["lateral_mean"][i] = sums[:, 0] / steps if steps else k["lateral_total"][i]
+        k["normal_mean"][i] = sums[:, 1] / steps if steps else k["normal_total"][i]
+        sums[:] = 0.0
         self.bend[i] = ph.bend_deflection()
         self.twist[i] = ph.twist()
         self.n += 1
@@ -700,6 +720,10 @@ def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, con
                       "away from the CoM)"),
         "normal_total": ("N", "total penetration force of the ski"),
         "lateral_total": ("N", "total shear force of the ski, + = rightward of the edge"),
+        "lateral_mean": ("N", "total shear force of the ski, mean over the steps of the "
+                         "record interval"),
+        "normal_mean": ("N", "total penetration force of the ski, mean over the steps of the "
+                        "record interval"),
     }
     for name, (u, ln) in per_ski.items():
         data_vars[name] = var(k[name][:n], TS, u, ln)
