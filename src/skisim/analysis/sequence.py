@@ -10,7 +10,9 @@ nothing here knows about MuJoCo. Definitions (``docs/theory/skier.md``, section 
   the trajectory of the right ski's 10th segment centre projected on the snow, for beta from
   60 to 120 deg, with the maximum deviation of those points from the circle;
 - bending radius of a ski: the contact length divided by the sum of the bending hinges'
-  deflections between the contact points; the loaded ski is the one with the larger normal
+  deflections from the unloaded shape between the contact points (the load-induced bending;
+  the xt165 preset's camber adds about 0.7 deg the other way, the tail and shovel rise kinks
+  sit at the end joints and are excluded); the loaded ski is the one with the larger normal
   force in the window; torsion twist: the sum of the torsion hinge angles between the contact
   points; radius of the bent edge projected on the snow:
   1 / r_e = cos(theta) / r_s + sin(theta) / R_b (Howe's edge geometry, theory doc);
@@ -230,7 +232,7 @@ def turn_metrics(ds, turn: dict, window_deg=WINDOW_DEG) -> dict:
     unloaded = 1 - loaded
     tail, shovel = float(a["tail_contact_xi_m"]), float(a["shovel_contact_xi_m"])
     jx = ds["joint_xi"].values
-    bend = ds["bend_angle"].values[sl]
+    bend = ds["bend_angle"].values[sl].astype(float)      # load-induced, camber excluded
     twist = ds["twist_angle"].values[sl]
     inside = (jx > tail) & (jx < shovel)
     rs = float(a["sidecut_radius_m"])

@@ -753,6 +753,9 @@ def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, con
         values = data_vars[name].values * sign
         data_vars[name] = xr.Variable(data_vars[name].dims, values[:, :, order],
                                       data_vars[name].attrs)
+    ref = np.array([np.asarray(r) for r in ph.bend_ref]) * sign
+    data_vars["bend_reference"] = var(ref[:, order], ("ski", "joint"), "rad",
+                                      "bending hinge angle of the unloaded ski (camber, shovel)")
     ds = xr.Dataset(data_vars, coords={
         "time": var(s["time"][:n], T, "s", "time after the launch"),
         "ski": ("ski", list(SIDES)),
