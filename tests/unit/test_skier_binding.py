@@ -93,11 +93,11 @@ def test_ski_bends_under_the_boot_like_the_free_ski(ski):
 
 def test_weightless_part_mass_does_not_change_the_bending(ski):
     base, _ = _binding_deflection(ski, "free")
-    heavy, _ = _binding_deflection(ski, "free", Skier(part_mass=0.5, part_armature=0.05))
-    # the default parts (0.2 kg, 0.01) are heavy enough that MuJoCo's mass-scaled constraint
-    # softness no longer matters: 2.5x the mass changes the deflections by 0.3 % (measured
-    # 0.28 %, 0.07 %); 0.01 kg parts would soften the binding by 3 %
-    np.testing.assert_allclose(heavy, base, rtol=5e-3)
+    light, _ = _binding_deflection(ski, "free", Skier(part_mass=0.2, part_armature=0.01))
+    # the default parts (0.5 kg, armature 0.025) are heavy enough that MuJoCo's mass-scaled
+    # constraint softness no longer matters: 0.4x the mass changes the deflections by 0.3 %
+    # (measured 0.28 %, 0.07 %); 0.01 kg parts would soften the binding by 3 %
+    np.testing.assert_allclose(light, base, rtol=5e-3)
 
 
 def test_binding_transmits_the_edge_angle(ski):
@@ -111,7 +111,7 @@ def test_binding_transmits_the_edge_angle(ski):
     assert abs(d.qpos[ph.carrier_qadr[5]] + mean) < math.radians(0.01)
     np.testing.assert_allclose(d.qpos[ph.shank_qadr], [-math.radians(-3.0), -math.radians(3.0)],
                                atol=math.radians(0.01))
-    # the skis carry the edge angles through the binding; measured 0.21 / 0.34 deg short at
-    # the mounting segment, also without camber (an offset of the binding geometry not yet
-    # explained, see docs/theory/skier.md): 0.5 deg
-    np.testing.assert_allclose(np.degrees(ph.edge_angle()), [30.0, 36.0], atol=0.5)
+    # the skis carry the edge angles through the binding: measured 0.03 / 0.08 deg short at
+    # the mounting segment (the binding weld's mass-scaled softness; 0.2-0.35 deg with 0.2 kg
+    # parts): 0.1 deg
+    np.testing.assert_allclose(np.degrees(ph.edge_angle()), [30.0, 36.0], atol=0.1)

@@ -68,7 +68,9 @@ class Skier:
         ``mass``. Not negligible for the binding's stiffness: MuJoCo's soft equality
         constraints are as stiff as the effective mass they act on, so 0.01 kg parts make the
         binding 3 % softer than 0.2 kg ones, while 0.2 and 0.5 kg agree to 0.3 %
-        (``tests/unit/test_skier_binding.py``). [kg]
+        (``tests/unit/test_skier_binding.py``); with 0.2 kg the heel piece went unstable at
+        dt = 2e-4 s on skis 20 % stiffer than the preset, hence 0.5 kg (3 kg in all, taken
+        off the skier body). [kg]
     part_armature : float
         Armature of the joints of the weightless parts (regularises their near-zero inertia).
         [kg m^2] (slides: [kg])
@@ -89,8 +91,8 @@ class Skier:
     mounting_xi: float | None = None
     boot_sole_length: float = 0.30
     stand_height: float = 0.03
-    part_mass: float = 0.2
-    part_armature: float = 1.0e-2
+    part_mass: float = 0.5
+    part_armature: float = 2.5e-2
     drag_area: float = 0.6
     leg_extension: bool = True
     max_leg_factor: float = 2.0
