@@ -55,9 +55,12 @@ def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
 
 
 @pytest.mark.xfail(strict=True, reason="measured 10.73 m vs Howe 9.77 m for the model's 1.8 mm "
-                   "mean penetration (+9.8 %): the ski bends to R_b = 20.5 m, not Howe's "
-                   "r_s / tan(theta) = 17.9 m, also at H = 1e9 N/m^3; cause not found yet "
-                   "(issue 4 report)")
+                   "mean penetration (+9.8 %). The loaded ski's edge lies in the snow along its "
+                   "length (edge circle 10.0-10.1 m), but seed 002's one-sided shear law (eq 5: "
+                   "only outward motion is resisted) leaves the afterbody without side force, "
+                   "the forebody carries it all and the track runs wider than the edge; also "
+                   "with edge angles matched to the stance (10.54/10.80 vs 9.83/10.10 m). "
+                   "Needs a shear that resists inward motion (kernel option, issue 4 report)")
 def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
     ds, theta, m = hard_snow_turn
     r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, m["mean_penetration_m"],
