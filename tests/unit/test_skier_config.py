@@ -37,3 +37,23 @@ def test_bad_values_name_the_field():
         specs_from_config(_cfg(scenario__first_turn="up"))
     with pytest.raises(SpecError, match="skier.mass"):
         specs_from_config(_cfg(skier__mass=-1.0))
+
+
+def test_run_skier_case_returns_the_issue_4_json_keys():
+    import json
+
+    from skisim.dynamics.skier import run_skier_case
+
+    summary, ds = run_skier_case(_cfg(scenario__duration=0.4))
+    for key in ("turns", "turn_count", "fall_line_distance_m", "penetration_range_m",
+                "simulated_s", "wall_time_s", "status"):
+        assert key in summary
+    assert summary["status"] == "completed"
+    assert summary["simulated_s"] == pytest.approx(0.4, abs=0.011)
+    turn = summary["turns"][0]
+    for key in ("mean_radius_m", "max_deviation_m", "beta_range_deg", "speed_start_m_s",
+                "speed_end_m_s"):
+        assert key in turn
+    json.dumps(summary, default=float)                       # serialisable for --json
+    for name, var in ds.data_vars.items():
+        assert "units" in var.attrs and "long_name" in var.attrs, name

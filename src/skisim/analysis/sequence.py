@@ -324,18 +324,20 @@ def sequence_summary(ds) -> dict:
     for m, turn in zip(metrics, turns, strict=True):
         if "max_penetration_m" in m:
             sl = slice(turn["start"], turn["stop"])
-            mask = turn_radius_fit(tx[sl], tx[sl], turn["beta"])["mask"]
+            lo, hi = np.radians(WINDOW_DEG)
+            mask = (turn["beta"] >= lo) & (turn["beta"] <= hi)
             loaded = list(ds["ski"].values).index(m["loaded_ski"])
             peak = ds["penetration"].values[sl, loaded].max(axis=1)[mask]
             peaks.append(peak)
-    peaks = np.concatenate(peaks) if peaks else np.array([math.nan])
+    peaks = np.concatenate(peaks) if peaks else np.array([])
+    pen_range = [float(peaks.min()), float(peaks.max())] if peaks.size else [math.nan, math.nan]
     speed = ds["speed"].values
     simulated = float(a["simulated_s"])
     out = {
         "turns": metrics,
         "turn_count": int(sum(1 for m in metrics if m["completed"])),
         "fall_line_distance_m": float(tx[-1] - tx[0]),
-        "penetration_range_m": [float(np.nanmin(peaks)), float(np.nanmax(peaks))],
+        "penetration_range_m": pen_range,
         "speed_start_m_s": float(speed[0]),
         "speed_end_m_s": float(speed[-1]),
         "simulated_s": simulated,
