@@ -208,7 +208,6 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
     status, message = STATUS_COMPLETED, ""
     up0 = ph.frame_up()
     update = _progress_bar(progress, scenario.duration)
-    kernel_wall = 0.0
     run0 = _time.perf_counter()
     try:
         for _ in range(n_records):
@@ -232,7 +231,6 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
     run_wall = _time.perf_counter() - run0
     if update and status != STATUS_COMPLETED:
         update(scenario.duration, scenario.duration)
-    del kernel_wall
     return _to_dataset(rec, ph, status, message, wall=_time.perf_counter() - wall0,
                        run_wall=run_wall, settle_wall=settle_wall, snow=snow, contact=contact)
 
