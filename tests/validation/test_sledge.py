@@ -63,6 +63,6 @@ def test_very_hard_strong_snow_carves_the_howe_radius(ski):
                        contact=ContactSettings(unloading="none"))
     s = turn_summary(ds)
     assert s["status"] == "completed"
-    # issue 3 sec 5: within 5 % of Howe for the model's own penetration (measured 0.15 %)
+    # issue 3 sec 5: within 5 % of Howe for the model's own penetration (measured 0.4 %)
     assert abs(s["turn_radius_m"] / s["howe_radius_penetration_m"] - 1) < 0.05
     assert s["turned_deg"] > 30
