@@ -23,6 +23,8 @@ _LAZY = {
     "solve_pressure": "skisim.statics",
     "PressureSolver": "skisim.statics",
     "ski_preset": "skisim.data",
+    "simulate_turn": "skisim.dynamics",
+    "turn_summary": "skisim.analysis",
     "snow_preset": "skisim.data",
 }
 

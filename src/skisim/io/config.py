@@ -96,7 +96,7 @@ __all__ = [
 META_KEYS = ("title", "description")
 
 #: Modules imported on demand because they register sections (skipped while they do not exist).
-SECTION_MODULES: tuple[str, ...] = ("skisim.io.dynamics_config",)
+SECTION_MODULES: tuple[str, ...] = ("skisim.io.dynamics_config", "skisim.io.skier_config")
 
 
 class ConfigError(SpecError):
@@ -668,6 +668,7 @@ def valid_keys(cfg: Mapping | None = None) -> list[str]:
 
 
 def _set_dotted(cfg: dict, key: str, value) -> None:
+    _import_section_modules()  # sections registered elsewhere must be known before the check
     parts = key.split(".")
     if len(parts) < 2 or not all(parts):
         raise ConfigError(key, value, "expected a dotted key such as load.Fz; valid keys: "

@@ -1,9 +1,13 @@
 """The vocabulary of skisim: frozen, validated model specifications in SI units."""
 
 from .construction import CamberProfile, Construction, CoreProfile, Layer, Material, PlanForm
+from .dynamics import ContactSettings, DynamicsSolver, Sledge, TurnScenario
 from .load import StaticLoad
 from .ski import Ski, SpecError, circle_through_three_points
 from .snow import Slope, Snow
 
-__all__ = ["CamberProfile", "Construction", "CoreProfile", "Layer", "Material", "PlanForm",
-           "Ski", "Snow", "Slope", "StaticLoad", "SpecError", "circle_through_three_points"]
+__all__ = [
+    "CamberProfile", "Construction", "ContactSettings", "CoreProfile", "DynamicsSolver", "Layer",
+    "Material", "PlanForm", "Ski", "Sledge", "Snow", "Slope", "SpecError", "StaticLoad",
+    "TurnScenario", "circle_through_three_points",
+]
