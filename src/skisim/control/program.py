@@ -29,7 +29,8 @@ import numpy as np
 from ..specs.skier import EdgeProgram
 
 __all__ = ["program_vector", "initial_state", "turn_edge_angles", "cosine_blend",
-           "evaluate_program", "PR_NAMES", "ST_NAMES", "program_time_series"]
+           "evaluate_program", "PR_NAMES", "ST_NAMES", "program_time_series", "driving_targets",
+           "program_angles_at"]
 
 (PR_OUTER, PR_INNER, PR_GROWTH, PR_BETA_START, PR_BETA_END, PR_CHANGE_BETA,
  PR_CHANGE_DURATION, PR_SERVO_GAIN, PR_SERVO_AFTER, PR_SERVO_MAX, PR_SERVO_ZERO,
@@ -320,3 +321,17 @@ def compiled_driving_targets():
 
         _COMPILED_TARGETS = numba.njit(cache=True)(driving_targets)
     return _COMPILED_TARGETS
+
+
+def program_angles_at(t, program_vec, state):
+    """Programmed signed edge angles (left, right) [rad] at time ``t`` [s] from a state that
+    may have been evaluated up to a little later (the compiled step evaluates ahead by the
+    constraint lead, see :mod:`skisim.dynamics.skier`)."""
+    k = state[ST_TURN]
+    d = state[ST_DIRECTION]
+    to_left, to_right = turn_edge_angles(int(k), d, program_vec[PR_OUTER], program_vec[PR_INNER],
+                                         program_vec[PR_GROWTH], program_vec[PR_MAX_ANGLE])
+    s = (t - state[ST_CHANGE_T0]) / program_vec[PR_CHANGE_DURATION]
+    w = float(cosine_blend(s))
+    return (state[ST_FROM_LEFT] + w * (to_left - state[ST_FROM_LEFT]),
+            state[ST_FROM_RIGHT] + w * (to_right - state[ST_FROM_RIGHT]))
