@@ -58,3 +58,46 @@ def test_dask_run_resumes_from_the_cache_of_a_local_run(tmp_path, cluster):
     first = run_study(study, out, workers=2, progress=False)
     again = run_study(study, out, scheduler=cluster.scheduler_address, progress=False)
     assert (again.n_computed, again.n_cached) == (0, first.n_cases)
+
+
+def dying_case(command, config):
+    """Count the call; on the chosen case, the first time only, kill this worker process."""
+    import os
+
+    counter = Path(config["test"]["counter"])
+    with counter.open("a") as handle:
+        handle.write(f"{config['load']['Fz']}\n")
+    flag = counter.with_suffix(".kill")
+    if config["load"]["Fz"] == 1300.0 and flag.exists():
+        flag.unlink()
+        os._exit(9)  # the worker process dies as if killed; its nanny starts a new one
+    return {"peak_pressure_Pa": config["load"]["Fz"] * 100.0}
+
+
+def _fake_resolver(base, overrides):
+    config = {"load": dict(base["load"]), "test": dict(base["test"])}
+    config["load"]["Fz"] = float(overrides["load.Fz"])
+    return config
+
+
+def test_killed_dask_worker_loses_only_cases_in_flight(tmp_path, cluster):
+    # dask pickles functions of importable modules by reference and its workers cannot import
+    # this test module; a function that says it lives in __main__ is sent by value (cloudpickle)
+    dying_case.__module__ = "__main__"
+    counter = tmp_path / "calls.txt"
+    counter.with_suffix(".kill").write_text("armed")
+    fz = [1000.0 + 100.0 * i for i in range(8)]
+    document = {"command": "pressure", "axes": {"load.Fz": fz},
+                "base": {"load": {"Fz": 0.0}, "test": {"counter": str(counter)}}}
+    study = study_from_document(document, folder=tmp_path, origin="<test>", name="dying")
+    result = run_study(study, tmp_path / "out", scheduler=cluster.scheduler_address,
+                       case_function=dying_case, resolver=_fake_resolver, batch_size=1,
+                       progress=False)
+    assert not counter.with_suffix(".kill").exists()  # the worker really died once
+    assert np.all(result.dataset["case_status"].values == "ok")
+    assert list(result.dataset["peak_pressure_Pa"].values) == [f * 100.0 for f in fz]
+    calls = [float(line) for line in counter.read_text().split()]
+    assert set(calls) == set(fz) and calls.count(1300.0) == 2
+    # the scheduler re-ran the lost task on the restarted worker; besides it, at most the result
+    # the dead worker held but had not yet handed over (one task per single-threaded worker)
+    assert len(calls) - len(fz) <= 2

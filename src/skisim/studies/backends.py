@@ -133,13 +133,16 @@ class DaskBackend:
     def _check_worker_versions(self) -> None:
         """Refuse workers whose skisim differs from ours (the version is part of the cache key,
         and results of another version would be stored under this version's keys)."""
-        from skisim import __version__
+        import importlib.metadata
 
+        # a stdlib function, so that even a worker without skisim can unpickle the call (a
+        # worker that cannot unpickle a task never answers, and the study would wait forever)
         try:
-            versions = self._client.run(_skisim_version)
-        except Exception as exc:  # a worker without skisim raises ModuleNotFoundError
+            __version__ = importlib.metadata.version("skisim")
+            versions = self._client.run(importlib.metadata.version, "skisim")
+        except Exception as exc:  # PackageNotFoundError on a worker without skisim
             self.close()
-            raise StudyInterrupted(f"cannot run skisim on the dask workers: {exc}") from exc
+            raise StudyInterrupted(f"cannot run skisim on the dask workers: {exc!r}") from exc
         wrong = {addr: v for addr, v in versions.items() if v != __version__}
         if wrong:
             self.close()
@@ -152,12 +155,17 @@ class DaskBackend:
             case_function: Callable | None) -> Iterator[list[dict]]:
         from distributed import as_completed
 
-        futures = [self._client.submit(run_batch, command, batch, case_function, pure=False)
-                   for batch in batches]
-        self._futures = futures
+        pending = {self._client.submit(run_batch, command, batch, case_function, pure=False)
+                   for batch in batches}
+        self._futures = pending
         try:
-            for future in as_completed(futures):
-                yield future.result()
+            # results are fetched as soon as they are ready, and each future is released once
+            # its records are in hand: a worker that dies afterwards costs no recomputation
+            # (the scheduler recomputes lost results only while the client still holds them)
+            for future, records in as_completed(list(pending), with_results=True):
+                pending.discard(future)
+                future.release()
+                yield records
         except (OSError, RuntimeError, TimeoutError) as exc:
             # KilledWorker, CancelledError (lost scheduler) and comm errors all land here
             raise StudyInterrupted(f"the dask cluster failed ({type(exc).__name__}: {exc}); "
@@ -173,18 +181,12 @@ class DaskBackend:
         futures = getattr(self, "_futures", None)
         if futures:
             try:
-                self._client.cancel(futures)
+                self._client.cancel(list(futures))
             except Exception:  # the connection may already be gone
                 pass
         self._client.close()
         if self._cluster is not None:
             self._cluster.close()
-
-
-def _skisim_version() -> str:
-    import skisim
-
-    return skisim.__version__
 
 
 def make_backend(workers: int | None = None, scheduler: str | None = None):
