@@ -5,13 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from skisim.analysis.sequence import segment_turns, sequence_summary, turn_metrics
+from skisim.analysis.sequence import segment_turns, sequence_summary, turn_metrics, turn_radius_fit
 from skisim.analysis.turn import howe_radius
 from skisim.data import ski_preset
 from skisim.dynamics.skier import simulate_sequence
 from skisim.specs import Snow
 from skisim.specs.dynamics import ContactSettings
-from skisim.specs.skier import EdgeProgram, SequenceScenario
+from skisim.specs.skier import EdgeProgram, SequenceScenario, Skier
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +60,8 @@ def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
                    "only outward motion is resisted) leaves the afterbody without side force, "
                    "the forebody carries it all and the track runs wider than the edge; also "
                    "with edge angles matched to the stance (10.54/10.80 vs 9.83/10.10 m). "
-                   "Needs a shear that resists inward motion (kernel option, issue 4 report)")
+                   "With groove_shear (inward motion resisted too) the Howe check passes: "
+                   "test_groove_shear_on_hard_snow_carves_the_howe_radius")
 def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
     ds, theta, m = hard_snow_turn
     r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, m["mean_penetration_m"],
@@ -90,3 +91,33 @@ def test_driving_constraints_track_the_program_through_an_edge_change(ski):
     assert np.degrees(float(ds["drive_error"].max())) < 0.1
     summary = sequence_summary(ds)
     assert summary["max_tracking_error_deg"] < 0.1
+
+
+def test_groove_shear_on_hard_snow_carves_the_howe_radius(ski):
+    """Very hard, strong snow holds the edge in its groove both ways (``groove_shear``), and
+    the two skis, held 0.27 m apart across the track by the rigid stance, get edge angles whose
+    Howe radii differ by that much (inner 35 deg, outer 32.8 deg): each ski carves its own
+    Howe radius for its own penetration."""
+    snow = Snow(hardness=1e8, shear_strength=1e6, mu0=0.08, mu1=0.004)
+    inner, outer = math.radians(35.0), math.radians(32.8)
+    ds = simulate_sequence(ski, snow, skier=Skier(groove_shear=True),
+                           program=EdgeProgram(outer=outer, inner=inner),
+                           scenario=SequenceScenario(duration=2.3),
+                           contact=ContactSettings(unloading="none"))
+    assert ds.attrs["status"] == "completed"
+    turn, m = _first_turn(ds)
+    sl = slice(turn["start"], turn["stop"])
+    window = (turn["beta"] >= math.radians(60)) & (turn["beta"] <= math.radians(120))
+    xi = ds["xi"].values
+    inside = (xi >= ds.attrs["tail_contact_xi_m"]) & (xi <= ds.attrs["shovel_contact_xi_m"])
+    for k, theta in ((0, inner), (1, outer)):          # left turn: left ski inner
+        fit = turn_radius_fit(ds["track_x"].values[sl, k], ds["track_y"].values[sl, k],
+                              turn["beta"])
+        D = float(ds["penetration"].values[sl][window][:, k][:, inside].mean())
+        r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, D,
+                                ds.attrs["sidecut_depth_m"]))
+        # issue 4 sec 4: within 5 % of the Howe radius for the model's penetration
+        # (measured -2.5 % inner, -3.9 % outer)
+        assert fit["radius"] == pytest.approx(r_h, rel=0.05)
+    # F_L = F_SS in the middle of the turn (measured 386 vs 388 N)
+    assert m["shear_force_middle_N"] == pytest.approx(m["lateral_demand_middle_N"], rel=0.05)

@@ -229,7 +229,8 @@ def _make_step():
 
     contact = kn.get_numba_kernel()
     evaluate = prog.compiled_evaluate()
-    O_LATERAL, O_NORMAL = kn.O_LATERAL, kn.O_NORMAL
+    O_LATERAL, O_NORMAL, O_LAT_VEL = kn.O_LATERAL, kn.O_NORMAL, kn.O_LAT_VEL
+    P_SHEAR, P_V_SHEAR = kn.P_SHEAR, kn.P_V_SHEAR
     targets = prog.compiled_driving_targets()
 
     @numba.njit(cache=False)
@@ -247,6 +248,40 @@ def _make_step():
         if use_snow:
             contact(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                     ski_start, params, xfrc, out, scratch)
+            if leg_params[4] > 0.5:
+                # groove shear (option): the edge in the snow also resists inward motion,
+                # F = -sign(v_l) p* max(e_l, e_r) L min(1, |v_l| / v_r); added to the seed's
+                # one-sided law already applied by the kernel
+                pstar = params[P_SHEAR]
+                v_r = params[P_V_SHEAR]
+                for k in range(sub_int.shape[0]):
+                    dL = max(scratch[k, 4], 0.0)
+                    dR = max(scratch[k, 5], 0.0)
+                    deep = max(dL, dR)
+                    if deep <= 0.0:
+                        continue
+                    v_lat = out[k, O_LAT_VEL]
+                    ramp_r = min(1.0, max(0.0, v_lat / v_r))
+                    ramp_l = min(1.0, max(0.0, -v_lat / v_r))
+                    L = sub_float[k, 2]
+                    extra = -pstar * L * ((deep - dL) * ramp_r - (deep - dR) * ramp_l)
+                    if extra == 0.0:
+                        continue
+                    tx = scratch[k, 6]
+                    ty = scratch[k, 7]
+                    tn = math.sqrt(tx * tx + ty * ty)
+                    fx = extra * ty / tn
+                    fy = -extra * tx / tn
+                    b = sub_int[k, 0]
+                    ax = scratch[k, 0] - xipos[b, 0]
+                    ay = scratch[k, 1] - xipos[b, 1]
+                    az = scratch[k, 2] - xipos[b, 2]
+                    xfrc[b, 0] += fx
+                    xfrc[b, 1] += fy
+                    xfrc[b, 3] += -az * fy
+                    xfrc[b, 4] += az * fx
+                    xfrc[b, 5] += ax * fy - ay * fx
+                    out[k, O_LATERAL] += extra
             # step sums of each ski's total lateral and normal force (the recorder averages
             # them over its interval: the shear ramp chatters from step to step)
             for i in range(ski_start.shape[0] - 1):
@@ -300,7 +335,8 @@ class SkierPhysics(SkiPhysics):
         self.program_vec = prog.program_vector(program, ski.sidecut_radius)
         self.state = prog.initial_state(program, first_turn)
         self.leg_params = np.array([skier.com_height, skier.stance_width,
-                                    1.0 if skier.leg_extension else 0.0, skier.max_leg_factor])
+                                    1.0 if skier.leg_extension else 0.0, skier.max_leg_factor,
+                                    1.0 if skier.groove_shear else 0.0])
         self.targets = np.zeros(5)
         self.force_sums = np.zeros((2, 3))     # per ski: sum of lateral, normal; step count
         self.skier_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "skier")

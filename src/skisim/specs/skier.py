@@ -81,6 +81,10 @@ class Skier:
         above the snow through the edge change; False: fixed legs, the CoM rises and falls.
     max_leg_factor : float
         Cap of the leg factor 1 / cos(lean). [-]
+    groove_shear : bool
+        False (seed 002 eq 5): the snow's shear resists only outward lateral motion of the
+        edge. True: it also resists inward motion with the same p* e L (the edge held in its
+        groove); a model option for hard snow, ``docs/theory/skier.md``.
     """
 
     mass: float = 73.0
@@ -96,6 +100,7 @@ class Skier:
     drag_area: float = 0.6
     leg_extension: bool = True
     max_leg_factor: float = 2.0
+    groove_shear: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "mass", _pos("skier.mass", self.mass))
