@@ -13,7 +13,7 @@ def _cfg(**changes):
            "snow": {"hardness": 1e7, "shear_strength": 3.0e4, "mu0": 0.08, "mu1": 0.004},
            "slope": {"inclination": math.radians(15.0)},
            "scenario": {"model": "skier", "duration": 2.0, "v0": 6.0},
-           "skier": {"mass": 73.0, "drag_area": 0.6},
+           "skier": {"mass": 73.0, "drag_area": 0.6, "groove_shear": False},
            "program": {"outer": math.radians(40.0), "inner": math.radians(32.0)}}
     for key, value in changes.items():
         section, name = key.split("__")

@@ -32,6 +32,7 @@ class SkierSection(ConfigSection):
     drag_area: Quantity("area", nonnegative=True) = None
     leg_extension: bool | None = None
     max_leg_factor: Quantity("dimensionless", lower=1.0) = None
+    groove_shear: bool | None = None
 
 
 class ProgramSection(ConfigSection):
