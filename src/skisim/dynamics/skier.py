@@ -371,19 +371,28 @@ class SkierPhysics(SkiPhysics):
         f = self._step_fn
         # targets for the next step, led by the equality constraints' ramp lag 2 tc (critically
         # damped, tc = solref[0] = 2 dt): the hinges then track the program without lag
-        lead = m.opt.timestep + 2.0 * m.eq_solref[self.target_eq[0], 0]
+        dt = m.opt.timestep
+        lead = dt + 2.0 * m.eq_solref[self.target_eq[0], 0]
         args = (self.body_rootid, self.sub_int, self.sub_float, self.ski_start, self.params)
         use_snow = self.snow is not None
         eq, qfrc = m.eq_data, d.qfrc_applied
         ci, pv, st, lp = self.ctrl_index, self.program_vec, self.state, self.leg_params
         tg = self.targets
         acc = self.force_sums
+        # MjData's arrays are fixed buffers: bind the views once (each attribute access makes
+        # a new array object)
+        qpos, qvel, xpos, xmat, xipos = d.qpos, d.qvel, d.xpos, d.xmat, d.xipos
+        cvel, subtree_com, xfrc = d.cvel, d.subtree_com, d.xfrc_applied
+        bodyroot, sub_int, sub_float, ski_start, params = args
+        out, scratch = self.out, self.scratch
+        t = d.time
         for _ in range(n):
             step1(m, d)
-            f(d.time + lead, d.qpos, d.qvel, eq, qfrc, ci, pv, st, lp, tg, d.xpos, d.xmat,
-              d.xipos, d.cvel, d.subtree_com, *args, d.xfrc_applied, self.out, self.scratch,
+            f(t + lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos, cvel,
+              subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out, scratch,
               use_snow, acc)
             step2(m, d)
+            t += dt
 
     # -------------------------------------------------------------- accessors
     def edge_angle(self) -> np.ndarray:
