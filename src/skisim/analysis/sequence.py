@@ -305,7 +305,8 @@ def sequence_summary(ds) -> dict:
     bending/torsion/balance/torque measures), ``turn_count`` (completed turns),
     ``fall_line_distance_m`` (distance of the track point down the fall line),
     ``penetration_range_m`` ([smallest, largest] peak edge penetration of the loaded ski in
-    the fitting windows), ``speed_start_m_s``, ``speed_end_m_s``, ``max_tracking_error_deg``
+    the fitting windows), ``speed_start_m_s``, ``speed_end_m_s``, ``turn_k_mean_radius_m`` and
+    ``turn_k_max_deviation_m`` for k = 1, 2, 3 (flat, for studies), ``max_tracking_error_deg``
     (driving constraints), ``simulated_s``, ``wall_time_s``, ``wall_per_simulated``,
     ``status``.
     """
@@ -345,6 +346,10 @@ def sequence_summary(ds) -> dict:
         "wall_per_simulated": float(a["run_wall_time_s"]) / max(simulated, 1e-9),
         "status": a["status"],
     }
+    for k in range(1, 4):       # flat scalars for study tables (lists are not kept there)
+        turn = metrics[k - 1] if len(metrics) >= k else {}
+        out[f"turn_{k}_mean_radius_m"] = turn.get("mean_radius_m", math.nan)
+        out[f"turn_{k}_max_deviation_m"] = turn.get("max_deviation_m", math.nan)
     if "drive_error" in ds:
         out["max_tracking_error_deg"] = float(np.degrees(np.abs(ds["drive_error"].values).max()))
     return out

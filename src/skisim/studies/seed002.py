@@ -24,6 +24,8 @@ import csv
 import math
 from pathlib import Path
 
+import numpy as np
+
 __all__ = ["STUDY", "BASE_CONFIG", "STIFFNESS_VARIANTS", "table_rows", "markdown_table",
            "postprocess"]
 
@@ -112,8 +114,9 @@ def markdown_table(rows) -> str:
 def postprocess(dataset, out_dir) -> None:
     """Write ``seed002_table1.csv`` / ``.md`` from the study's result Dataset.
 
-    Reads, per case, the swept keys (coordinates) and the summary scalars ``turn_1_radius``
-    ... if the runner stored them flat, else the ``turns`` lists kept in the case attrs.
+    Reads, per case, the swept keys (coordinates named by their dotted config keys) and the
+    flat summary scalars ``turn_1_mean_radius_m`` ... ``turn_3_mean_radius_m``, ``turn_count``
+    and ``status`` of :func:`skisim.analysis.sequence.sequence_summary`.
     """
     out = Path(out_dir)
     cases = []
@@ -122,16 +125,14 @@ def postprocess(dataset, out_dir) -> None:
         overrides = {k: float(case[k].values) for k in ("ski.EI_scale", "ski.GJ_scale",
                                                          "program.outer",
                                                          "snow.shear_strength")
-                     if k in case}
-        turns = []
-        for k in (1, 2, 3):
-            key = f"turns.{k - 1}.mean_radius_m"
-            if key in case:
-                turns.append({"mean_radius_m": float(case[key].values)})
+                     if k in case.coords or k in case}
+        turns = [{"mean_radius_m": float(case[f"turn_{k}_mean_radius_m"].values)
+                  if f"turn_{k}_mean_radius_m" in case else math.nan} for k in (1, 2, 3)]
+        count = case["turn_count"].values if "turn_count" in case else None
+        status = case["status"].values if "status" in case else case["case_status"].values
         summary = {"turns": turns,
-                   "turn_count": int(case["turn_count"].values) if "turn_count" in case
-                   else None,
-                   "status": str(case["status"].values) if "status" in case else None}
+                   "turn_count": None if count is None or not np.isfinite(count) else int(count),
+                   "status": str(status)}
         cases.append((overrides, summary))
     rows = table_rows(cases)
     with open(out / "seed002_table1.csv", "w", newline="") as fh:
