@@ -13,8 +13,8 @@ def test_study_document_has_the_table_1_axes():
     doc = builtin_document("seed002-table1")
     assert doc["command"] == "turn" and doc["base"]["scenario"]["model"] == "skier"
     stiffness, edges = doc["axes"]["zip"]
-    assert stiffness["ski.EI_scale"] == [0.8, 1.0, 1.2, 0.8, 1.2]
-    assert stiffness["ski.GJ_scale"] == [0.8, 1.0, 1.2, 1.0, 1.0]
+    assert stiffness["ski.EI_scale"] == [0.8, 1.0, 1.2, 0.8, 1.2, 1.0, 1.0]
+    assert stiffness["ski.GJ_scale"] == [0.8, 1.0, 1.2, 1.0, 1.0, 0.8, 1.2]
     assert np.allclose(np.degrees(edges["program.outer"]), [40.0, 44.0])
     assert np.allclose(np.degrees(edges["program.inner"]), [32.0, 35.2])
     assert doc["axes"]["snow.shear_strength"] == [0.025e6, 0.030e6, 0.036e6]

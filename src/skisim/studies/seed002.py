@@ -5,7 +5,8 @@
 :func:`skisim.dynamics.skier.run_skier_case`). Axes:
 
 - ski stiffness: EI and GJ together x0.8, x1.0, x1.2, plus the variants that change only the
-  bending (EI x0.8 / x1.2, GJ measured) or only the torsional stiffness (seed 002: "varied
+  bending (EI x0.8 / x1.2, GJ measured) or only the torsional stiffness (GJ x0.8 / x1.2, EI
+  measured; seed 002: "varied
   bending stiffness and torsional stiffness of the measurement"). Seed 002 Fig. 4 varies the
   stiffness by up to +-20 % "relative to the maximum of the stiffness data"; its figure is not
   public, so the variation is taken as a factor 1 +- 0.2 on the whole distribution (which is
@@ -13,7 +14,7 @@
 - shear strength p* = 0.025, 0.030, 0.036 MPa (small, medium, large);
 - edge angles: the reference program (40/32 deg) and +10 % (44/35.2 deg).
 
-5 stiffness variants x 3 snows x 2 programs = 30 cases of 13 s. :func:`postprocess` writes
+7 stiffness variants x 3 snows x 2 programs = 42 cases of 13 s. :func:`postprocess` writes
 ``seed002_table1.csv`` and ``seed002_table1.md`` with the mean radius of turns 1-3 in the
 layout of seed 002's Table 1.
 """
@@ -41,7 +42,8 @@ BASE_CONFIG = {
 
 #: (label, EI factor, GJ factor)
 STIFFNESS_VARIANTS = (("soft", 0.8, 0.8), ("measured", 1.0, 1.0), ("stiff", 1.2, 1.2),
-                      ("EI soft", 0.8, 1.0), ("EI stiff", 1.2, 1.0))
+                      ("EI soft", 0.8, 1.0), ("EI stiff", 1.2, 1.0),
+                      ("GJ soft", 1.0, 0.8), ("GJ stiff", 1.0, 1.2))
 
 STUDY = {
     "name": "seed002-table1",
