@@ -2,7 +2,9 @@
 
 Prints
 - the bare solve: ``skisim.api.run("pressure", cfg)`` in a loop in this process [ms/case];
-- the runner in this process (``--workers 0``): per-case overhead over the bare solve [ms, %];
+- the runner in this process (``--workers 0``): its per-case overhead, the run's wall time minus
+  the solves' own wall time (measured around each case inside the same run, so that other load
+  on a shared machine affects both alike) [ms, % of a solve];
 - the runner with 1 and 2 local worker processes: cases/s and the scaling efficiency
   (cases/s with 2 workers) / (2 x cases/s with 1 worker);
 - optionally (``--dask``) the same with a 2-worker dask LocalCluster over TCP.
@@ -38,26 +40,34 @@ def sweep(n_cases: int) -> dict:
                      "load.My": {"start": 0.0, "stop": 40.0, "num": n_my}}}
 
 
-def bare_solve_seconds(configs: list[dict], repeat: int) -> float:
-    """Mean wall time of api.run over ``repeat`` configs (after one warm-up solve). [s]"""
+def bare_solve_seconds(configs: list[dict]) -> float:
+    """Mean CPU time of api.run over every case of the sweep (after one warm-up solve). [s]
+
+    CPU time of this process (time.process_time), not wall time: the machine is shared, and
+    other processes' load would otherwise swamp a difference of a few per cent.
+
+    All cases, not a sample: the solve time depends on the case (Newton iterations), and a
+    strided sample of the grid picks only some values of the fastest axis.
+    """
     from skisim import api
 
     api.run("pressure", configs[0])
-    chosen = configs[:: max(1, len(configs) // repeat)][:repeat]
-    start = time.perf_counter()
-    for cfg in chosen:
+    start = time.process_time()
+    for cfg in configs:
         api.run("pressure", cfg)
-    return (time.perf_counter() - start) / len(chosen)
+    return (time.process_time() - start) / len(configs)
 
 
-def timed_study(study, **options) -> tuple[float, object]:
+def timed_study(study, cpu: bool = False, **options) -> tuple[float, object]:
+    """Wall time (or with ``cpu``, this process's CPU time) of a study from scratch. [s]"""
     from skisim.studies.runner import run_study
 
+    clock = time.process_time if cpu else time.perf_counter
     folder = Path(tempfile.mkdtemp(prefix="skisim-bench-"))
     try:
-        start = time.perf_counter()
+        start = clock()
         result = run_study(study, folder / "study", progress=False, **options)
-        return time.perf_counter() - start, result
+        return clock() - start, result
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -84,18 +94,22 @@ def main() -> None:
     start = time.perf_counter()
     configs = resolve_cases(study)
     resolve_ms = (time.perf_counter() - start) / n * 1e3
-    bare = min(bare_solve_seconds(configs, repeat=min(200, n)) for _ in range(args.repeat))
+    bare = min(bare_solve_seconds(configs) for _ in range(args.repeat))
     print(f"statics sweep: {n} cases (Fz x k x My on examples/seed000_pressure.toml), "
           f"best of {args.repeat} runs each")
-    print(f"bare solve (api.run, this process):      {bare * 1e3:8.2f} ms/case")
-    print(f"config resolution in the runner:         {resolve_ms:8.3f} ms/case")
+    print(f"bare solve (api.run, this process):      {bare * 1e3:8.2f} ms/case (CPU)")
+    print(f"config resolution in the runner:         {resolve_ms:8.3f} ms/case (wall)")
 
+    small = study_from_document(sweep(100), folder=EXAMPLES, origin="bench", name="warm-up")
+    timed_study(small, workers=0)  # first-use imports (tqdm, NetCDF writer) are not per-case
     wall0, result0 = best_of(args.repeat, lambda: timed_study(study, workers=0))
-    failed = len(result0.failures)
-    overhead = wall0 / n - bare
-    print(f"runner, this process (--workers 0):      {wall0 / n * 1e3:8.2f} ms/case -> "
-          f"overhead {overhead * 1e3:6.3f} ms/case = {100 * overhead / bare:5.1f} % of a solve"
-          f" ({failed} failed)")
+    inside = float(result0.dataset["case_wall_time_s"].values.sum())
+    outside = (wall0 - inside) / n
+    print(f"runner, this process (--workers 0):      {wall0 / n * 1e3:8.2f} ms/case (wall), of "
+          f"which the solves {inside / n * 1e3:.2f} ms")
+    print(f"  -> runner overhead per case:            {outside * 1e3:8.3f} ms = "
+          f"{100 * outside / (inside / n):5.1f} % of a solve in the same run "
+          f"({len(result0.failures)} failed)")
     rates = {}
     for workers in (1, 2):
         wall, result = best_of(args.repeat, lambda w=workers: timed_study(study, workers=w))
