@@ -221,3 +221,19 @@ def test_dynamics_axes_resolve_in_a_fresh_process(tmp_path):
     angles = json.loads(done.stdout)
     assert angles == pytest.approx([0.2617993877991494] * 2 + [0.9599310885968813] * 2,
                                    rel=1e-12)  # 15 and 55 deg in radians, to rounding
+
+
+def test_base_needs_to_be_complete_only_with_the_axes(tmp_path):
+    from skisim.studies.spec import load_study, resolve_cases
+
+    # the base alone lacks load.Mx / load.edge_angle; every case gets one from the axis
+    (tmp_path / "case.toml").write_text('[ski]\npreset = "xt165"\n[load]\nFz = 2000\n')
+    (tmp_path / "s.toml").write_text('command = "pressure"\nbase = "case.toml"\n'
+                                     '[axes]\n"load.edge_angle" = ["40 deg", "50 deg"]\n')
+    configs = resolve_cases(load_study(tmp_path / "s.toml"))
+    assert [c["load"]["edge_angle"] for c in configs] == pytest.approx(
+        [0.6981317007977318, 0.8726646259971648], rel=1e-12)  # 40, 50 deg to rounding
+    (tmp_path / "case.toml").write_text("[load\nFz = 2000\n")
+    with pytest.raises(SpecError) as info:
+        resolve_cases(load_study(tmp_path / "s.toml"))
+    assert info.value.field == "base" and "TOML" in str(info.value)

@@ -214,17 +214,23 @@ def resolve_cases(study: Study, resolver: Callable[[str | dict, dict], dict] | N
     SpecError
         For the first case whose config is invalid; the reason says which case.
     """
+    base = study.base
     if resolver is None:
         from skisim.io.config import valid_keys
 
         # registers every config section (load_config checks override keys against the
         # registered sections before it imports the dynamics' [scenario], [slope], ...)
         valid_keys()
+        if isinstance(base, str):  # parse the base config once, not once per case
+            try:
+                base = tomllib.loads(Path(base).read_text(encoding="utf-8"))
+            except (OSError, tomllib.TOMLDecodeError) as exc:
+                raise SpecError("base", study.base, f"cannot be read as TOML: {exc}") from exc
     configs = []
     for index, overrides in enumerate(study.cases):
         try:
             if resolver is None:
-                config = resolve_with_config_loader(study.base, overrides, tuple(extra_overrides),
+                config = resolve_with_config_loader(base, overrides, tuple(extra_overrides),
                                                     study.command)
             else:
                 config = resolver(study.base, overrides)
