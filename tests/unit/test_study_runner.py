@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from xarray import open_dataset
 
 from skisim.specs import SpecError
 from skisim.studies.backends import StudyInterrupted
@@ -237,3 +238,47 @@ def test_base_needs_to_be_complete_only_with_the_axes(tmp_path):
     with pytest.raises(SpecError) as info:
         resolve_cases(load_study(tmp_path / "s.toml"))
     assert info.value.field == "base" and "TOML" in str(info.value)
+
+
+def case_with_fields(command, config):
+    """Metrics and a small Dataset whose grid length depends on the case (like a turn that
+    stops early); counts its calls like counting_case and fails on the chosen Fz."""
+    import xarray as xr
+
+    metrics = counting_case(command, config)
+    n = 3 + int(config["load"]["My"] > 0)
+    xi = np.linspace(0.0, 1.0, n)
+    field = xr.Dataset({"line_load": ("xi", config["load"]["Fz"] * xi, {"units": "N/m"})},
+                       coords={"xi": ("xi", xi, {"units": "m"})},
+                       attrs={"config": json.dumps(config), "converged": True})
+    return metrics, field
+
+
+def test_per_case_fields_go_into_study_nc_and_are_checked(tmp_path):
+    study, counter = make_study(tmp_path, fail_on=1100.0)
+    out = tmp_path / "out"
+    options = {"case_function": case_with_fields, "resolver": fake_resolver, "progress": False,
+               "workers": 2, "fields": True}
+    result = run_study(study, out, **options)
+    ds = result.dataset
+    assert ds["line_load"].dims == ("case", "xi")
+    assert ds.sizes["xi"] == 5  # outer join of the 3- and 4-point grids: 0, 1/3, 1/2, 2/3, 1
+    first = ds["line_load"].isel(case=0)
+    # case 0 (My = 0) has the 3-point grid: NaN at xi = 1/3 and 2/3, which it does not have
+    assert first.values[[0, 2, 4]] == pytest.approx([0.0, 500.0, 1000.0], abs=1e-9)
+    assert np.all(np.isnan(first.values[[1, 3]]))
+    failed = ds["load.Fz"].values == 1100.0
+    assert np.all(np.isnan(ds["line_load"].values[failed]))
+    with open_dataset(out / "study.nc") as back:
+        assert back["line_load"].shape == (len(study.cases), 5)
+    assert len((out / "study.csv").read_text().splitlines()[0].split(",")) < 12  # scalars only
+
+    n_calls = len(calls(counter))
+    again = run_study(study, out, **options)
+    assert again.n_computed == 0 and len(calls(counter)) == n_calls
+    key = ds["case_key"].values[4]
+    damaged = out / "cases" / f"{key}.nc"
+    damaged.write_bytes(damaged.read_bytes()[:100])
+    third = run_study(study, out, **options)
+    assert third.n_computed == 1  # the damaged fields file is detected and recomputed
+    assert third.dataset["line_load"].equals(ds["line_load"])

@@ -30,6 +30,9 @@ def register(subparsers):
     parser.add_argument("--batch-size", type=int, default=None, metavar="N",
                         help="cases per task sent to a worker (default: chosen from the "
                              "command's cost, ~0.25 s of work per task)")
+    parser.add_argument("--fields", action="store_true", default=None,
+                        help="also keep each case's whole result (pressure or turn fields) and "
+                             "put them into study.nc along 'case' (large for many cases)")
     parser.add_argument("--retry-failed", action="store_true",
                         help="recompute cases whose cached result is a failure")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -85,7 +88,7 @@ def run(args) -> int:
         result = run_study(study, out, workers=args.workers, scheduler=args.scheduler,
                            overrides=tuple(args.overrides or ()), batch_size=args.batch_size,
                            progress=not args.no_progress and not args.json,
-                           retry_failed=args.retry_failed)
+                           retry_failed=args.retry_failed, fields=args.fields)
     except StudyInterrupted as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1

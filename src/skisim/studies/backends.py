@@ -1,6 +1,7 @@
 """Where the cases run: this process, local worker processes, or a dask.distributed cluster.
 
-Every backend takes batches of cases and yields each batch's records as soon as that batch is
+Every backend takes batches of cases (and whether to bring back each case's Dataset, ``fields``)
+and yields each batch's records as soon as that batch is
 done (in completion order, not submission order), so the runner can store them at once. A lost
 worker or scheduler connection ends the iteration with :class:`StudyInterrupted`; the batches
 already yielded are safe in the cache.
@@ -45,10 +46,10 @@ class SerialBackend:
     name = "serial"
     workers = 1
 
-    def run(self, command: str, batches: list[Batch],
-            case_function: Callable | None) -> Iterator[list[dict]]:
+    def run(self, command: str, batches: list[Batch], case_function: Callable | None,
+            fields: bool = False) -> Iterator[list[dict]]:
         for batch in batches:
-            yield run_batch(command, batch, case_function)
+            yield run_batch(command, batch, case_function, fields)
 
     def close(self) -> None:
         pass
@@ -76,14 +77,14 @@ class ProcessBackend:
         self.workers = default_workers() if workers is None else int(workers)
         self._executor = None
 
-    def run(self, command: str, batches: list[Batch],
-            case_function: Callable | None) -> Iterator[list[dict]]:
+    def run(self, command: str, batches: list[Batch], case_function: Callable | None,
+            fields: bool = False) -> Iterator[list[dict]]:
         import concurrent.futures as cf
         from concurrent.futures.process import BrokenProcessPool
 
         self._executor = cf.ProcessPoolExecutor(max_workers=self.workers,
                                                 initializer=_ignore_sigint)
-        futures = [self._executor.submit(run_batch, command, batch, case_function)
+        futures = [self._executor.submit(run_batch, command, batch, case_function, fields)
                    for batch in batches]
         try:
             for future in cf.as_completed(futures):
@@ -151,12 +152,12 @@ class DaskBackend:
                 + ", ".join(f"{addr}: {v}" for addr, v in sorted(wrong.items()))
                 + "; install the same version on every machine")
 
-    def run(self, command: str, batches: list[Batch],
-            case_function: Callable | None) -> Iterator[list[dict]]:
+    def run(self, command: str, batches: list[Batch], case_function: Callable | None,
+            fields: bool = False) -> Iterator[list[dict]]:
         from distributed import as_completed
 
-        pending = {self._client.submit(run_batch, command, batch, case_function, pure=False)
-                   for batch in batches}
+        pending = {self._client.submit(run_batch, command, batch, case_function, fields,
+                                       pure=False) for batch in batches}
         self._futures = pending
         try:
             # results are fetched as soon as they are ready, and each future is released once

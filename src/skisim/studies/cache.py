@@ -6,6 +6,10 @@ A case is identified by :func:`case_key`, the SHA-256 of its command, its fully 
 
     {"sha256": "<hex digest of the payload text>", "payload": "<JSON text of the record>"}
 
+With ``fields`` (see :func:`skisim.studies.runner.run_study`) the case's whole Dataset is kept
+too, in ``<key>.nc``; its SHA-256 is stored in the record, so a damaged fields file is detected
+the same way.
+
 The digest covers the payload text exactly, so a truncated file (invalid JSON) and a file whose
 bytes were changed (digest mismatch) are both detected; :func:`read_record` then returns ``None``
 and the runner recomputes the case. Files are written to a temporary name in the same directory and
@@ -83,3 +87,22 @@ def read_record(cache_dir: Path, key: str) -> dict | None:
     if not isinstance(record, dict) or record.get("key") != key:
         return None
     return record
+
+
+def file_sha256(path: Path) -> str | None:
+    """SHA-256 (hex) of a file's bytes, or None if it cannot be read."""
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return None
+
+
+def fields_path(cache_dir: Path, key: str) -> Path:
+    """Path of the per-case fields (the case's Dataset as NetCDF) of case ``key``."""
+    return Path(cache_dir) / f"{key}.nc"
+
+
+def fields_intact(cache_dir: Path, record: dict) -> bool:
+    """Whether the fields file of a record exists and matches the checksum in the record."""
+    expected = record.get("fields_sha256")
+    return bool(expected) and file_sha256(fields_path(cache_dir, record["key"])) == expected

@@ -29,6 +29,13 @@ def run_case(command: str, config: dict) -> dict:
     return summary
 
 
+def run_case_with_fields(command: str, config: dict):
+    """Run one case through :func:`skisim.api.run`: ``(summary, dataset)``."""
+    from skisim import api
+
+    return api.run(command, config)
+
+
 def scalar_metrics(summary) -> dict:
     """The scalar entries of a case summary (numbers, booleans, strings) as JSON-able values.
 
@@ -58,7 +65,8 @@ def scalar_metrics(summary) -> dict:
 
 
 def run_batch(command: str, items: list[tuple[str, dict]],
-              case_function: Callable[[str, dict], dict] | None = None) -> list[dict]:
+              case_function: Callable[[str, dict], dict] | None = None,
+              fields: bool = False) -> list[dict]:
     """Run several cases one after the other; a failing case is recorded, not raised.
 
     Parameters
@@ -67,24 +75,38 @@ def run_batch(command: str, items: list[tuple[str, dict]],
     items : list of (key, config)
         Cache key and resolved config of each case.
     case_function : callable, optional
-        ``case_function(command, config) -> dict`` of metrics; default :func:`run_case`.
+        ``case_function(command, config)`` returning a dict of metrics or ``(metrics,
+        dataset)``; default :func:`run_case` (:func:`run_case_with_fields` with ``fields``).
+    fields : bool
+        Bring back each case's Dataset too (in the record's ``"_fields"``).
 
     Returns
     -------
     list of dict
         One record per case: ``key``, ``status`` ("ok" or "failed"), ``metrics``, ``error``
-        (``"ExceptionType: message"`` or None) and ``elapsed_s`` [s].
+        (``"ExceptionType: message"`` or None) and ``elapsed_s`` [s]; with ``fields`` also
+        ``_fields`` (the case's xarray.Dataset, or None).
     """
-    function = run_case if case_function is None else case_function
+    if case_function is not None:
+        function = case_function
+    else:
+        function = run_case_with_fields if fields else run_case
     records = []
     for key, config in items:
         start = time.perf_counter()
+        dataset = None
         try:
-            metrics = scalar_metrics(function(command, config))
+            output = function(command, config)
+            if isinstance(output, tuple) and len(output) == 2:
+                output, dataset = output
+            metrics = scalar_metrics(output)
             status, error = "ok", None
         except Exception as exc:  # a failing case must not stop the others
             metrics, status = {}, "failed"
             error = f"{type(exc).__name__}: {exc}"
-        records.append({"key": key, "status": status, "metrics": metrics, "error": error,
-                        "elapsed_s": time.perf_counter() - start})
+        record = {"key": key, "status": status, "metrics": metrics, "error": error,
+                  "elapsed_s": time.perf_counter() - start}
+        if fields:
+            record["_fields"] = dataset
+        records.append(record)
     return records

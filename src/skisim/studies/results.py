@@ -175,6 +175,51 @@ def netcdf_engine() -> str:
     return "scipy"
 
 
+def attach_fields(dataset, field_files: list):
+    """The study Dataset with the per-case fields (each case's own Dataset) along ``case``.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The study Dataset (scalar metrics over ``case``).
+    field_files : list of Path or None
+        The fields file of every case (None for a case without fields, e.g. a failed one: its
+        fields are NaN).
+
+    Notes
+    -----
+    Cases are concatenated with an outer join on their own coordinates (``xi``, ``eta``,
+    ``time``, ...): where cases have different grids (another ski length, a turn that stopped
+    early) the missing points are NaN. A field named like a scalar metric gets a ``field_``
+    prefix. The cases' own attributes are dropped (the study's attrs hold the provenance).
+    """
+    import xarray as xr
+
+    opened = {}
+    for i, path in enumerate(field_files):
+        if path is not None:
+            with xr.open_dataset(path) as case:
+                opened[i] = case.load()
+    if not opened:
+        return dataset
+    template = next(iter(opened.values()))
+    blank = xr.full_like(template, np.nan, dtype=float) if template.data_vars else template
+    parts = []
+    for i in range(dataset.sizes["case"]):
+        case = opened.get(i, blank)
+        case = case.drop_vars([v for v in case.data_vars if case[v].dtype.kind not in "fiub"])
+        case.attrs = {}
+        parts.append(case.expand_dims(case=[i]))
+    fields = xr.concat(parts, dim="case", join="outer", combine_attrs="drop")
+    renamed = {name: f"field_{name}" for name in fields.data_vars
+               if name in dataset.variables}
+    fields = fields.rename(renamed)
+    out = dataset.copy()
+    for name, var in fields.data_vars.items():
+        out[name] = var
+    return out
+
+
 def write_netcdf(dataset, path: Path) -> Path:
     """Write the study Dataset to NetCDF atomically (temporary file + os.replace); return path."""
     import os
@@ -192,7 +237,8 @@ def write_csv(dataset, path: Path) -> Path:
 
     path = Path(path)
     swept = json.loads(dataset.attrs.get("swept_keys", "[]"))
-    metrics = [v for v in dataset.data_vars if v not in RESERVED]
+    metrics = [v for v in dataset.data_vars
+               if v not in RESERVED and dataset[v].dims == ("case",)]  # no per-case fields
     columns = ["case", *swept, "case_status", *metrics, "case_wall_time_s", "case_error",
                "case_key"]
     tmp = path.with_name(f".{path.name}.tmp")

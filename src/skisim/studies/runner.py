@@ -28,8 +28,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .backends import SerialBackend, StudyInterrupted, make_backend
-from .cache import atomic_write_text, case_key, read_record, write_record
-from .results import assemble_dataset, write_csv, write_netcdf
+from .cache import (
+    atomic_write_text,
+    case_key,
+    fields_intact,
+    fields_path,
+    file_sha256,
+    read_record,
+    write_record,
+)
+from .results import assemble_dataset, attach_fields, write_csv, write_netcdf
 from .spec import Study, resolve_cases
 
 # rough wall time of one case per command, to size batches so that per-task overhead is small
@@ -105,6 +113,13 @@ def choose_batch_size(command: str, n_todo: int, workers: int, requested: int | 
     return max(1, min(by_cost, by_balance))
 
 
+def write_case_netcdf(dataset, path: Path) -> Path:
+    """One case's Dataset to NetCDF with NetCDF-safe attrs, atomically (skisim.io.results)."""
+    from skisim.io.results import write_netcdf as write_result
+
+    return write_result(dataset, path)
+
+
 def load_hook(spec: str | Callable | None) -> Callable | None:
     """A post-processing hook from ``"package.module:function"`` (or a callable)."""
     if spec is None or callable(spec):
@@ -136,7 +151,7 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
               resolver: Callable | None = None, overrides: tuple[str, ...] = (),
               batch_size: int | None = None, progress: bool = True,
               retry_failed: bool = False, postprocess: str | Callable | None = None,
-              backend=None) -> StudyResult:
+              backend=None, fields: bool | None = None) -> StudyResult:
     """Run a study with caching and resume; see the module docstring.
 
     Parameters
@@ -167,9 +182,14 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
         study's ``postprocess``.
     backend : object, optional
         A ready backend (overrides ``workers`` and ``scheduler``).
+    fields : bool, optional
+        Keep each case's whole Dataset (``cases/<key>.nc``, checksummed) and put the fields in
+        study.nc along ``case`` (default: the study's ``fields``; off). A cached case without
+        intact fields is recomputed.
     """
     from skisim import __version__
 
+    keep_fields = study.fields if fields is None else bool(fields)
     started = time.perf_counter()
     out = Path(out_dir)
     configs = resolve_cases(study, resolver, tuple(overrides))  # raises before anything runs
@@ -190,7 +210,10 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
         if key in records or key in todo:
             continue  # the same config twice in one study: computed once
         record = read_record(cache_dir, key)
-        if record is not None and (record["status"] == "ok" or not retry_failed):
+        usable = record is not None and (record["status"] == "ok" or not retry_failed)
+        if usable and keep_fields and record["status"] == "ok":
+            usable = fields_intact(cache_dir, record)
+        if usable:
             records[key] = record
         else:
             todo[key] = cfg
@@ -210,8 +233,12 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
     bar.set_postfix(failed=n_failed)
     n_computed = 0
     try:
-        for batch_records in backend.run(study.command, batches, case_function):
+        for batch_records in backend.run(study.command, batches, case_function, keep_fields):
             for record in batch_records:
+                case_fields = record.pop("_fields", None)
+                if case_fields is not None:  # the fields first: a record implies its fields
+                    path = write_case_netcdf(case_fields, fields_path(cache_dir, record["key"]))
+                    record["fields_sha256"] = file_sha256(path)
                 record["skisim_version"] = __version__
                 write_record(cache_dir, record)
                 records[record["key"]] = record
@@ -231,6 +258,10 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
         backend.close()  # also on any other error: no worker processes left behind
 
     dataset = assemble_dataset(study, configs, keys, records, __version__)
+    if keep_fields:
+        dataset = attach_fields(dataset, [
+            fields_path(cache_dir, k) if records[k].get("fields_sha256") else None
+            for k in keys])
     files = {"study.nc": write_netcdf(dataset, out / "study.nc"),
              "study.csv": write_csv(dataset, out / "study.csv")}
     failures = [{"case": i, "overrides": study.cases[i], "error": records[k]["error"]}

@@ -9,6 +9,7 @@ A study file is TOML::
     description = "..."               # optional
     postprocess = "module:function"   # optional hook called with (dataset, out_dir)
     batch_size = 20                   # optional: cases sent to a worker at once
+    fields = false                    # optional: keep each case's fields (see the runner)
 
     [axes]
     "load.Fz" = [1500, 2000]
@@ -31,8 +32,8 @@ from skisim.specs import SpecError
 
 from .axes import Dimension, expand, parse_axes, sample_dimension, swept_keys
 
-STUDY_KEYS = ("command", "base", "name", "description", "postprocess", "batch_size", "axes",
-              "sample")
+STUDY_KEYS = ("command", "base", "name", "description", "postprocess", "batch_size", "fields",
+              "axes", "sample")
 COMMANDS = ("pressure", "turn")
 
 
@@ -55,6 +56,8 @@ class Study:
     description, postprocess : str or None
     batch_size : int or None
         Cases per task sent to a worker (None: chosen by the runner from the command's cost).
+    fields : bool
+        Keep every case's whole Dataset and put the fields into study.nc along ``case``.
     source : str
         Where the study came from (a path or ``builtin:<name>``).
     document : dict
@@ -69,6 +72,7 @@ class Study:
     description: str | None = None
     postprocess: str | None = None
     batch_size: int | None = None
+    fields: bool = False
     source: str = "<dict>"
     document: dict = field(default_factory=dict, repr=False)
 
@@ -162,6 +166,9 @@ def study_from_document(document: dict, *, folder: Path, origin: str, name: str)
     if batch_size is not None and (isinstance(batch_size, bool) or not isinstance(batch_size, int)
                                    or batch_size < 1):
         raise SpecError("batch_size", batch_size, "must be a whole number >= 1")
+    fields = document.get("fields", False)
+    if not isinstance(fields, bool):
+        raise SpecError("fields", fields, "must be true or false")
     for key in ("name", "description", "postprocess"):
         if key in document and not isinstance(document[key], str):
             raise SpecError(key, document[key], "must be a string")
@@ -178,7 +185,7 @@ def study_from_document(document: dict, *, folder: Path, origin: str, name: str)
         dimensions.append(sampled)
     return Study(name=name, command=command, base=base, dimensions=dimensions,
                  cases=expand(dimensions), description=document.get("description"),
-                 postprocess=postprocess, batch_size=batch_size, source=origin,
+                 postprocess=postprocess, batch_size=batch_size, fields=fields, source=origin,
                  document=document)
 
 
