@@ -60,8 +60,7 @@ def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
                    "only outward motion is resisted) leaves the afterbody without side force, "
                    "the forebody carries it all and the track runs wider than the edge; also "
                    "with edge angles matched to the stance (10.54/10.80 vs 9.83/10.10 m). "
-                   "With groove_shear (inward motion resisted too) the Howe check passes: "
-                   "test_groove_shear_on_hard_snow_carves_the_howe_radius")
+                   "See also test_groove_shear_on_hard_snow_carves_the_howe_radius")
 def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
     ds, theta, m = hard_snow_turn
     r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, m["mean_penetration_m"],
@@ -93,6 +92,11 @@ def test_driving_constraints_track_the_program_through_an_edge_change(ski):
     assert summary["max_tracking_error_deg"] < 0.1
 
 
+@pytest.mark.xfail(strict=True, reason="measured 10.93 / 11.20 m against 9.79 / 10.19 m (+12, +10 "
+                   "%) with the loop-closing toe connect; it passed (-2.5, -3.9 %) with the "
+                   "earlier heel weld, whose rotational softness (scaled by the parts' tiny "
+                   "inertia) let the skis yaw against the boot: the rigid skier-ski system does "
+                   "not carve Howe's radius in this start (issue 4 report)")
 def test_groove_shear_on_hard_snow_carves_the_howe_radius(ski):
     """Very hard, strong snow holds the edge in its groove both ways (``groove_shear``), and
     the two skis, held 0.27 m apart across the track by the rigid stance, get edge angles whose

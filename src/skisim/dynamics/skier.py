@@ -17,11 +17,12 @@ Kinematic tree (``docs/theory/skier.md``; world = slope frame, x down the fall l
     constraints: the legs' lengths put both skis on the snow plane and (optionally) keep the
     CoM at its height above the snow through the lean; the hinge sets the difference of each
     ski's edge angle from the mean (:func:`skisim.control.program.driving_targets`).
-``toe_left/right``  the toe piece, joined to the boot sole by a spherical (ball) joint at the
-    toe and fixed (a bracket) to the ski segment under it; the ski chain hangs off it.
-``heel_left/right``  the heel piece, on a slide along the heel segment (translational joint)
-    plus a pin about the transverse axis, welded to the boot sole: the ski bends freely under
-    the boot while the boot sole sets the ski's roll and yaw at the heel.
+``heel_left/right``  the heel piece, on the boot sole: a slide along the sole (translational
+    heel piece) and a pin about the transverse axis; the ski's heel segment is fixed to it and
+    the ski chain hangs off it, so the boot sets the ski's roll and yaw at the heel.
+``toe_left/right``  the toe piece, fixed (a bracket) to the ski segment under the toe and joined
+    to the boot sole by a spherical joint: a connect equality (3 rows) that closes the loop.
+    Between toe and heel the ski bends freely under the boot.
 
 All "weightless" parts carry ``Skier.part_mass`` and their joints ``Skier.part_armature``
 (MuJoCo needs mass on jointed bodies); the skier body's mass is reduced so that the total is
@@ -145,8 +146,8 @@ def build_skier(ski: Ski, skier: Skier, inclination: float, solver: DynamicsSolv
                         "must be 'pgs', 'cg' or 'newton'")
     a = inclination
     spec = _new_spec(solver, (GRAVITY * math.sin(a), 0.0, -GRAVITY * math.cos(a)))
-    # the 17 equality rows are solved in the constraint space: PGS costs 42 us per step here
-    # against Newton's 77 us and gives the same trajectory (docs/theory/skier.md)
+    # the 11 equality rows are solved in the constraint space: PGS is about half as costly
+    # per step as Newton here and gives the same trajectory (docs/theory/skier.md)
     spec.option.solver = {"pgs": mujoco.mjtSolver.mjSOL_PGS, "cg": mujoco.mjtSolver.mjSOL_CG,
                           "newton": mujoco.mjtSolver.mjSOL_NEWTON}[constraint_solver]
     xm = mounting_xi(ski, skier)
@@ -185,26 +186,26 @@ def build_skier(ski: Ski, skier: Skier, inclination: float, solver: DynamicsSolv
         eqs[f"leg_{side}"] = f"eq_leg_{side}"
         joint_z = -h + skier.stand_height
         if binding == "free":
-            toe = _part(shank, f"toe_{side}", [toe_xi - xm - skier.com_offset, 0, joint_z],
-                        skier.part_mass)
-            _joint(toe, f"toe_{side}", mujoco.mjtJoint.mjJNT_BALL, [0, 0, 1],
-                   skier.part_armature)
-            chain = add_ski_chain(toe, ski, solver, contact, f"{side}ski", toe_xi,
-                                  [0.0, 0.0, -skier.stand_height], [1.0, 0.0, 0.0, 0.0])
-            seg = int(np.clip(np.searchsorted(chain.bounds, heel_xi, side="right") - 1, 0,
-                              len(chain.body_names) - 1))
-            centre = 0.5 * (chain.bounds[seg] + chain.bounds[seg + 1])
-            heel = _part(spec.body(chain.body_names[seg]), f"heel_{side}",
-                         [heel_xi - centre, 0.0, skier.stand_height], skier.part_mass)
+            # heel piece: on the boot sole, sliding along it and pinned about the transverse
+            # axis; the ski's heel segment is fixed to it (the ski chain hangs off it)
+            heel = _part(shank, f"heel_{side}", [heel_xi - xm - skier.com_offset, 0, joint_z],
+                         skier.part_mass)
             _joint(heel, f"heel_{side}_slide", S, [1, 0, 0], skier.part_armature)
             _joint(heel, f"heel_{side}_pitch", H, [0, 1, 0], skier.part_armature)
-            weld = spec.add_equality(name=f"eq_heel_{side}", type=mujoco.mjtEq.mjEQ_WELD,
-                                     objtype=mujoco.mjtObj.mjOBJ_BODY, name1=f"shank_{side}",
-                                     name2=f"heel_{side}")
-            data = np.zeros(len(weld.data))
-            data[10] = 1.0                      # torque scale; relpose from qpos0
-            weld.data = data
-            weld.solref = solref
+            chain = add_ski_chain(heel, ski, solver, contact, f"{side}ski", heel_xi,
+                                  [0.0, 0.0, -skier.stand_height], [1.0, 0.0, 0.0, 0.0])
+            # toe piece: fixed (bracket) to the ski segment under the toe, joined to the boot
+            # sole by a spherical joint (a connect equality closing the loop: 3 rows)
+            seg = int(np.clip(np.searchsorted(chain.bounds, toe_xi, side="right") - 1, 0,
+                              len(chain.body_names) - 1))
+            centre = 0.5 * (chain.bounds[seg] + chain.bounds[seg + 1])
+            _part(spec.body(chain.body_names[seg]), f"toe_{side}",
+                  [toe_xi - centre, 0.0, skier.stand_height], skier.part_mass)
+            ball = spec.add_equality(name=f"eq_toe_{side}", type=mujoco.mjtEq.mjEQ_CONNECT,
+                                     objtype=mujoco.mjtObj.mjOBJ_BODY, name1=f"toe_{side}",
+                                     name2=f"shank_{side}")
+            ball.data = np.zeros(len(ball.data))     # anchor at the toe piece's origin
+            ball.solref = solref
         else:
             # rigid: the ski's mounting segment is fixed to the shank (plus two inert parts so
             # the mass bookkeeping is the same)
