@@ -116,3 +116,15 @@ def test_lateral_force_demand_eq7():
     f = lateral_force_demand(73.0, 6.0, 12.0, math.radians(15), math.radians(45))
     assert f == pytest.approx(73 * 36 / 12 - 73 * 9.81 * math.sin(math.radians(15)) *
                               math.cos(math.radians(45)))
+
+
+def test_a_turn_that_reverses_just_short_of_135_deg_counts():
+    # heading -45 -> +44.5 deg (beta 134.5 deg), then back: completed within the 1 deg margin;
+    # a reversal at +30 deg (beta 120 deg) is not
+    for peak, expected in ((44.5, True), (30.0, False)):
+        up = np.radians(np.linspace(-45.0, peak, 200))
+        down = np.radians(np.linspace(peak, -45.0, 200))[1:]
+        phi = np.r_[up, down]
+        turns = segment_turns(np.cos(phi), np.sin(phi), +1)
+        assert turns[0]["completed"] is expected
+        assert turns[0]["stop"] == 199                      # ends at the largest beta

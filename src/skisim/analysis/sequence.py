@@ -51,6 +51,7 @@ def traverse_angle(heading, direction):
 BETA_START = math.radians(45.0)
 BETA_END = math.radians(135.0)
 REVERSAL = math.radians(10.0)
+END_TOLERANCE = math.radians(1.0)
 
 
 def segment_turns(vx, vy, first_direction=None, beta_start=BETA_START, beta_end=BETA_END):
@@ -77,7 +78,9 @@ def segment_turns(vx, vy, first_direction=None, beta_start=BETA_START, beta_end=
     beta >= beta_start) and ends at the first later sample with beta_k >= beta_end; the next
     turn has d_{k+1} = -d_k, so that beta_{k+1} = pi - beta_k = beta_start at the switch.
     A turn that reverses past the fall line before reaching beta_end (beta falls 10 deg below
-    its running maximum) ends at that maximum and is not ``completed``.
+    its running maximum) ends at that maximum; it counts as ``completed`` if that maximum is
+    within 1 deg of beta_end (the program switches there, evaluated a few ms ahead of the
+    recorded samples).
     """
     phi = heading_angle(vx, vy)
     n = phi.size
@@ -106,6 +109,9 @@ def segment_turns(vx, vy, first_direction=None, beta_start=BETA_START, beta_end=
             back = np.nonzero((run_max > 0.5 * np.pi) & (beta[i:] < run_max - REVERSAL))[0]
             if back.size:
                 stop = i + int(np.argmax(beta[i:i + int(back[0]) + 1]))
+                # the program switches at beta_end evaluated a few ms ahead of the samples: a
+                # turn whose samples peak within END_TOLERANCE of beta_end is complete
+                completed = bool(beta[stop] >= beta_end - END_TOLERANCE)
         turns.append({"start": i, "stop": stop, "direction": d, "completed": completed,
                       "beta": beta[i:stop]})
         if stop >= n:
