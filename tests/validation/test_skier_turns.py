@@ -44,7 +44,7 @@ def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
     ds, theta, m = hard_snow_turn
     # carved: the trajectory is a circle to 1 cm and its radius is the radius of the loaded
     # ski's bent edge projected on the snow, 1/r_e = cos(theta)/r_s + sin(theta)/R_b
-    # (measured 10.725 vs 10.694 m: 0.3 %; 2 % allows for the window-mean R_b)
+    # (measured 0.3 % with the earlier heel weld; 2 % allows for the window-mean R_b)
     assert m["max_deviation_m"] < 0.01
     assert m["mean_radius_m"] == pytest.approx(m["edge_radius_loaded_m"], rel=0.02)
     assert m["slip_angle_mean_deg"] < 2.0
@@ -54,13 +54,13 @@ def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
     assert m["shear_force_middle_N"] == pytest.approx(m["lateral_demand_middle_N"], rel=0.10)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 10.73 m vs Howe 9.77 m for the model's 1.8 mm "
-                   "mean penetration (+9.8 %). The loaded ski's edge lies in the snow along its "
+@pytest.mark.xfail(strict=True, reason="measured 10.69 m vs Howe 9.78 m for the model's 1.76 mm "
+                   "mean penetration (+9 %). The loaded ski's edge lies in the snow along its "
                    "length (edge circle 10.0-10.1 m), but seed 002's one-sided shear law (eq 5: "
-                   "only outward motion is resisted) leaves the afterbody without side force, "
-                   "the forebody carries it all and the track runs wider than the edge; also "
-                   "with edge angles matched to the stance (10.54/10.80 vs 9.83/10.10 m). "
-                   "See also test_groove_shear_on_hard_snow_carves_the_howe_radius")
+                   "only outward motion is resisted) leaves the afterbody without side force and "
+                   "the track runs wider than the edge; also with edge angles matched to the "
+                   "stance (10.50 / 10.76 vs 9.80 / 10.11 m). See also "
+                   "test_groove_shear_on_hard_snow_carves_the_howe_radius")
 def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
     ds, theta, m = hard_snow_turn
     r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, m["mean_penetration_m"],
