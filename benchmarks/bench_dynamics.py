@@ -77,6 +77,17 @@ def main():
           f"({sim / ds.attrs['run_wall_time_s']:.1f}x real time); settling "
           f"{ds.attrs['settle_wall_time_s']:.2f} s; total {ds.attrs['wall_time_s']:.2f} s")
 
+    fast = simulate_turn(TurnScenario(duration=7.5), ski, snow, slope, Sledge(),
+                         DynamicsSolver(timestep=3.0e-4))
+    from skisim.analysis import turn_summary
+
+    r_ref = turn_summary(ds)["turn_radius_m"]
+    r_fast = turn_summary(fast)["turn_radius_m"]
+    wall, sim = fast.attrs["run_wall_time_s"], fast.attrs["simulated_s"]
+    print(f"same turn at dt = 3e-4 s: {wall / sim:.3f} s wall per s simulated "
+          f"({sim / wall:.1f}x real time); turn radius {r_fast:.3f} m vs {r_ref:.3f} m at the "
+          "default dt")
+
     if args.study:
         import subprocess
         import sys
