@@ -30,8 +30,22 @@ def test_turn_keys_resolve_to_specs():
 def test_bad_turn_input_names_the_field():
     with pytest.raises(SpecError, match="scenario.edge_angle"):
         load_config({**BASE, "scenario": {"edge_angle": "95 deg"}}, command="turn")
-    with pytest.raises(SpecError, match="scenario"):
-        load_config({**BASE, "scenario": {"model": "skier"}}, command="turn")
+    with pytest.raises(SpecError, match="scenario.model"):
+        load_config({**BASE, "scenario": {"model": "bobsleigh"}}, command="turn")
+    # each model rejects the other's keys, naming the field
+    with pytest.raises(SpecError, match="scenario.edge_angle.*skier"):
+        load_config({**BASE, "scenario": {"model": "skier", "edge_angle": "30 deg"}},
+                    command="turn")
+    with pytest.raises(SpecError, match="scenario.first_turn.*sledge"):
+        load_config({**BASE, "scenario": {"first_turn": "right"}}, command="turn")
+
+
+def test_scenario_defaults_follow_the_model():
+    sledge = load_config(BASE, command="turn")["scenario"]
+    assert (sledge["duration"], sledge["v0"]) == (7.5, 1.0)
+    skier = load_config({**BASE, "scenario": {"model": "skier"}}, command="turn")["scenario"]
+    assert (skier["duration"], skier["v0"], skier["first_turn"]) == (13.0, 6.0, "left")
+    assert "edge_angle" not in skier
 
 
 def test_api_run_turn_returns_summary_and_dataset():

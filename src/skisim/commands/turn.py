@@ -1,4 +1,5 @@
-"""``skisim turn CONFIG``: the seed-001 sledge's turn at a constant edge angle."""
+"""``skisim turn CONFIG``: the seed-001 sledge's turn at a constant edge angle, or (with
+``[scenario] model = "skier"``) the seed-002 skier's sequence of turns."""
 
 from __future__ import annotations
 
@@ -60,6 +61,52 @@ def write_turn_results(summary: dict, ds, out) -> list:
     ]
 
 
+_SEQUENCE_ROWS = (
+    ("status", "status", None, ""),
+    ("turn_count", "completed turns", None, ""),
+    ("fall_line_distance_m", "distance down the fall line", 1.0, "m"),
+    ("speed_start_m_s", "speed at the start", 1.0, "m/s"),
+    ("speed_end_m_s", "speed at the end", 1.0, "m/s"),
+    ("simulated_s", "simulated", 1.0, "s"),
+    ("wall_time_s", "wall time", 1.0, "s"),
+)
+
+
+def sequence_rows(summary: dict) -> list[tuple[str, str]]:
+    rows = []
+    for key, label, factor, unit in _SEQUENCE_ROWS:
+        value = summary.get(key)
+        if value is None:
+            continue
+        text = str(value) if factor is None else _common.format_value(value * factor)
+        rows.append((label, f"{text} {unit}".rstrip()))
+    lo_hi = summary.get("penetration_range_m")
+    if lo_hi:
+        rows.append(("edge penetration", f"{lo_hi[0] * 1e3:.1f} - {lo_hi[1] * 1e3:.1f} mm"))
+    for i, turn in enumerate(summary.get("turns", []), start=1):
+        if turn.get("mean_radius_m") is None:
+            continue  # an unfinished last turn has no fitting window
+        rows.append((f"turn {i}: mean radius / max deviation",
+                     f"{_common.format_value(turn['mean_radius_m'])} m / "
+                     f"{_common.format_value(turn['max_deviation_m'] * 100)} cm"))
+    return rows
+
+
+def write_sequence_results(summary: dict, ds, ski, out) -> list:
+    """turn.nc, summary.json and seed 002's figures (Figs 5, 3, 4) into ``out``."""
+    from skisim.io.results import write_json, write_netcdf
+    from skisim.plots import sequence as figures
+
+    out = _common.out_dir(out)
+    return [
+        write_netcdf(ds, out / "turn.nc"),
+        write_json(summary, out / "summary.json"),
+        figures.plot_trajectories({"reference": ds}, out / "trajectory.png"),
+        figures.plot_edge_program(ds, out / "edge_program.png"),
+        figures.plot_stiffness_variants(ski, out / "stiffness.png"),
+    ]
+
+
 def run(args) -> int:
     import json
 
@@ -71,9 +118,19 @@ def run(args) -> int:
     summary, ds = run_turn_config(cfg, progress=True if duration > 2.0 else None)
     ds.attrs["config"] = json.dumps(cfg, sort_keys=True)
     ds.attrs["command"] = "turn"
-    paths = write_turn_results(summary, ds, args.out) if args.out is not None else []
+    skier = cfg.get("scenario", {}).get("model") == "skier"
+    paths = []
+    if args.out is not None:
+        if skier:
+            from skisim.api import build_ski
+
+            paths = write_sequence_results(summary, ds, build_ski(cfg), args.out)
+        else:
+            paths = write_turn_results(summary, ds, args.out)
     if args.json:
         _common.emit_json(summary)
+    elif skier:
+        _common.print_table(sequence_rows(summary), title="Skier: sequence of turns (seed 002)")
     else:
         _common.print_table(turn_rows(summary), title="Sledge turn (seed 001)")
         for path in paths:

@@ -40,8 +40,17 @@ def specs_from_config(cfg: dict) -> dict:
 
 
 def run_turn_config(cfg: dict, progress=None):
-    """Simulate the turn of a resolved config: ``(summary, Dataset)``."""
+    """Simulate the turn of a resolved config: ``(summary, Dataset)``.
+
+    ``[scenario] model = "skier"`` runs seed 002's sequence of turns
+    (:func:`skisim.dynamics.skier.run_skier_case`); the default, ``"sledge"``, seed 001's turn.
+    """
     from skisim.analysis import turn_summary
+
+    if (cfg.get("scenario") or {}).get("model", "sledge") == "skier":
+        from .skier import run_skier_case
+
+        return run_skier_case(cfg, progress=progress)
 
     from .simulate import simulate_turn
 
@@ -53,8 +62,14 @@ def run_turn_config(cfg: dict, progress=None):
 
 
 def sledge_mjcf(cfg: dict) -> str:
-    """MJCF text of the configured sledge at its start pose (viewable in MuJoCo's viewer)."""
+    """MJCF text of the configured sledge (or skier) at its start pose (viewable in MuJoCo's
+    viewer)."""
     from .simulate import prepare_sledge
+
+    if (cfg.get("scenario") or {}).get("model", "sledge") == "skier":
+        from .skier import skier_mjcf
+
+        return skier_mjcf(cfg)
 
     s = specs_from_config(cfg)
     ph = prepare_sledge(s["scenario"], s["ski"], s["snow"], s["slope"], s["sledge"],

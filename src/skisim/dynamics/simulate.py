@@ -149,7 +149,7 @@ def _progress_bar(progress, total):
         return progress
     from tqdm import tqdm
 
-    bar = tqdm(total=round(total, 2), unit="s sim", leave=False,
+    bar = tqdm(total=round(total, 2), unit="s sim", leave=False, mininterval=0.5,
                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
 
     def update(done, _total):

@@ -618,22 +618,10 @@ class _Recorder:
 
 
 def _progress(progress, total):
-    if not progress:
-        return None
-    if callable(progress) and progress is not True:
-        return progress
-    from tqdm import tqdm
+    """The same progress bar as the sledge's (:func:`skisim.dynamics.simulate._progress_bar`)."""
+    from .simulate import _progress_bar
 
-    bar = tqdm(total=round(total, 2), unit="s sim", leave=False,
-               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
-
-    def update(done, _total):
-        bar.n = round(done, 2)
-        bar.refresh()
-        if done >= _total - 1e-9:
-            bar.close()
-
-    return update
+    return _progress_bar(progress, total)
 
 
 def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
@@ -870,3 +858,14 @@ def run_skier_case(cfg: dict, progress=None) -> tuple[dict, xr.Dataset]:
     specs = specs_from_config(cfg)
     ds = simulate_sequence(progress=progress, **specs)
     return sequence_summary(ds), ds
+
+
+def skier_mjcf(cfg: dict) -> str:
+    """MJCF text of the configured skier-ski system (``skisim model --mjcf``), as built, before
+    the start pose is set."""
+    from ..io.skier_config import specs_from_config
+
+    s = specs_from_config(cfg)
+    model = build_skier(s["ski"], s["skier"], s["slope"].inclination, s["solver"], s["contact"])
+    model.spec.compile()
+    return model.spec.to_xml()

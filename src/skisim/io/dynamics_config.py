@@ -50,21 +50,46 @@ class SledgeSection(ConfigSection):
 
 
 class ScenarioSection(ConfigSection):
-    """``[scenario]``: the turn (defaults: :class:`skisim.specs.dynamics.TurnScenario`)."""
+    """``[scenario]``: the turn. ``model = "sledge"`` (seed 001, defaults of
+    :class:`skisim.specs.dynamics.TurnScenario`) or ``"skier"`` (seed 002's sequence of turns,
+    defaults of :class:`skisim.specs.skier.SequenceScenario`: 13 s from 6 m/s). Keys that belong
+    to the other model are rejected."""
 
-    model: Literal["sledge"] = "sledge"
-    edge_angle: Quantity("angle", lower=0.0, upper=math.pi / 2, upper_open=True) = \
-        math.radians(35.0)
-    v0: Quantity("speed", nonnegative=True) = 1.0
+    model: Literal["sledge", "skier"] = "sledge"
+    edge_angle: Quantity("angle", lower=0.0, upper=math.pi / 2, upper_open=True,
+                         hint="sledge only") = None
+    v0: Quantity("speed", nonnegative=True) = None
     start_angle: Quantity("angle", lower=-math.pi, upper=math.pi, upper_open=True,
-                          hint="0 = skis down the fall line") = math.radians(39.0)
-    duration: Quantity("time", positive=True) = 7.5
+                          hint="sledge only; 0 = skis down the fall line") = None
+    duration: Quantity("time", positive=True) = None
     stiffness_scale: Quantity("dimensionless", positive=True,
-                              hint="factor on EI: soft 0.5, real 1, stiff 2") = 1.0
-    edges: Literal["uphill", "downhill"] = "uphill"
+                              hint="factor on EI: soft 0.5, real 1, stiff 2") = None
+    edges: Literal["uphill", "downhill"] | None = None
+    first_turn: Literal["left", "right"] | None = None
+
+    _SLEDGE_ONLY = ("edge_angle", "start_angle", "edges")
+    _SKIER_ONLY = ("first_turn",)
 
     def resolve(self) -> dict:
-        return self.model_dump()
+        values = self.model_dump()
+        if self.model == "sledge":
+            defaults = {"edge_angle": math.radians(35.0), "v0": 1.0,
+                        "start_angle": math.radians(39.0), "duration": 7.5,
+                        "stiffness_scale": 1.0, "edges": "uphill"}
+            other = self._SKIER_ONLY
+        else:
+            defaults = {"v0": 6.0, "duration": 13.0, "stiffness_scale": 1.0,
+                        "first_turn": "left"}
+            other = self._SLEDGE_ONLY
+        for key in other:
+            if values.get(key) is not None:
+                raise FieldProblem(key, values[key],
+                                   f"is not a setting of the {self.model} model")
+            values.pop(key, None)
+        for key, value in defaults.items():
+            if values.get(key) is None:
+                values[key] = value
+        return values
 
 
 class ContactSection(ConfigSection):

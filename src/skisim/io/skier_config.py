@@ -62,9 +62,9 @@ def _given(section) -> dict:
 def specs_from_config(cfg: dict) -> dict:
     """Keyword arguments of ``simulate_sequence`` from a resolved config dict (SI units).
 
-    Returns ``ski``, ``snow``, ``slope``, ``skier``, ``program``, ``scenario`` and, when the
-    config has them, ``solver`` (``[solver]`` keys of :class:`DynamicsSolver`) and ``contact``
-    (``[contact]``).
+    Returns ``ski``, ``snow``, ``slope``, ``skier``, ``program``, ``scenario``, ``solver``
+    (the ``[dynamics]`` keys of :class:`DynamicsSolver` over the skier's defaults) and
+    ``contact`` (``[contact]``).
     """
     from skisim.api import build_ski, build_snow
     from skisim.dynamics.skier import default_skier_solver
@@ -83,7 +83,7 @@ def specs_from_config(cfg: dict) -> dict:
                      "joint_damping_ratio", "settle_time", "settle_damping",
                      "settle_joint_damping_factor", "record_interval", "check_interval",
                      "max_speed"}
-    solver = default_skier_solver(**{k: v for k, v in _given(cfg.get("solver")).items()
+    solver = default_skier_solver(**{k: v for k, v in _given(cfg.get("dynamics")).items()
                                      if k in solver_fields})
     contact = ContactSettings(**_given(cfg.get("contact")))
     return {
