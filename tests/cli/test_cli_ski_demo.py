@@ -11,7 +11,7 @@ import pytest
 from cli.clihelpers import EXAMPLES, table_ski_config
 
 from skisim import cli as cli_module
-from skisim.commands.demo import SEED000_PRESSURE_CONFIG
+from skisim.commands.demo import SEED000_PRESSURE_CONFIG, SEED001_TURN_CONFIG
 from skisim.io.config import load_config
 
 SKI_KEYS = ("length_m", "contact_length_m", "tail_width_m", "waist_width_m", "shovel_width_m",
@@ -66,6 +66,13 @@ def test_demo_config_is_the_shipped_seed000_example():
     assert load_config(example) == load_config(SEED000_PRESSURE_CONFIG)
 
 
+def test_demo_turn_config_is_the_shipped_seed001_example():
+    with open(EXAMPLES / "seed001_sledge.toml", "rb") as fh:
+        example = tomllib.load(fh)
+    assert load_config(example, command="turn") == load_config(SEED001_TURN_CONFIG,
+                                                               command="turn")
+
+
 def test_demo_in_process_writes_everything(cli, tmp_path):
     out_dir = tmp_path / "demo"
     status, out, err = cli("demo", "--out", out_dir)
@@ -76,17 +83,24 @@ def test_demo_in_process_writes_everything(cli, tmp_path):
         assert (out_dir / name).stat().st_size > 0, name
     summary = json.loads((out_dir / "summary.json").read_text())
     assert summary["edge_angle_deg"] == pytest.approx(58.0, abs=1e-6)  # prescribed
+    # the sledge turn of seed 001
+    assert "Sledge turn" in out and "turn radius" in out
+    for name in ("turn.nc", "summary.json", "track.png", "forces.png", "stiffness.png"):
+        assert (out_dir / "turn" / name).stat().st_size > 0, name
+    turn = json.loads((out_dir / "turn" / "summary.json").read_text())
+    assert turn["status"] in ("completed", "stopped")
+    assert turn["turn_radius_m"] > turn["howe_radius_penetration_m"]  # it skids (seed 001)
 
 
 def test_demo_json_is_one_object(cli, tmp_path):
-    status, out, _ = cli("demo", "--out", tmp_path / "d", "--json")
+    status, out, _ = cli("demo", "--out", tmp_path / "d", "--json", "--no-turn")
     assert status == 0
     obj = json.loads(out)
     assert set(obj) == {"ski", "pressure", "out"}
 
 
 def test_demo_as_a_real_process_default_directory(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "skisim.cli", "demo"], cwd=tmp_path,
+    proc = subprocess.run([sys.executable, "-m", "skisim.cli", "demo", "--no-turn"], cwd=tmp_path,
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "skisim-demo" / "pressure.nc").is_file()

@@ -1,8 +1,10 @@
-"""``skisim demo``: the default ski's properties and seed 000's load case, with figures and files.
+"""``skisim demo``: the default ski's properties, seed 000's load case and seed 001's sledge
+turn, with figures and files.
 
-Works after a plain ``pip install .``: the seed 000 case is built here in code
-(:data:`SEED000_PRESSURE_CONFIG`, the same content as ``examples/seed000_pressure.toml``, which a
-test keeps identical).
+Works after a plain ``pip install .``: the cases are built here in code
+(:data:`SEED000_PRESSURE_CONFIG` and :data:`SEED001_TURN_CONFIG`, the same content as
+``examples/seed000_pressure.toml`` and ``examples/seed001_sledge.toml``, which tests keep
+identical).
 """
 
 from __future__ import annotations
@@ -20,12 +22,29 @@ SEED000_PRESSURE_CONFIG = {
 }
 
 
+#: Seed 001's reference turn: the sledge on the real ski (carver170), 35 deg, v0 = 1 m/s, 7.5 s.
+SEED001_TURN_CONFIG = {
+    "title": "seed 001 sledge, real ski, 35 deg, v0 = 1 m/s",
+    "ski": {"preset": "carver170"},
+    "snow": {"preset": "seed001", "hardness": "0.01 N/mm^3", "shear_strength": "0.030 MPa",
+             "mu0": 0.07, "mu1": 0.0},
+    "slope": {"inclination": "15 deg"},
+    "sledge": {"mass": "75 kg", "drag_area": 0.0},
+    "scenario": {"model": "sledge", "edge_angle": "35 deg", "v0": "1 m/s",
+                 "start_angle": "39 deg", "duration": "7.5 s", "stiffness_scale": 1.0},
+}
+
+
 def register(subparsers):
     parser = subparsers.add_parser(
         "demo", help="the default ski and seed 000's pressure case, with figures",
         description="Print the default ski's properties (xt165), solve seed 000's load case "
-                    "(edge angle 58 deg, Fz = 2 kN, My = 20 N m on hard snow) and write the "
-                    "figures and result files into --out.")
+                    "(edge angle 58 deg, Fz = 2 kN, My = 20 N m on hard snow), simulate seed "
+                    "001's sledge turn (35 deg, v0 = 1 m/s; skip with --no-turn) and write the "
+                    "figures and result files into --out (the turn into --out/turn). --set "
+                    "applies to the pressure case.")
+    parser.add_argument("--no-turn", action="store_true",
+                        help="skip the sledge turn (about 3 s of simulation)")
     _common.add_set_option(parser)
     _common.add_json_option(parser)
     _common.add_out_option(parser, default="skisim-demo")
@@ -54,7 +73,10 @@ def run(args) -> int:
         plot_ski(ski, out / "ski.png")
         summary, ds = api.run("pressure", cfg)
         write_pressure_results(summary, ds, out)
-        _common.emit_json({"ski": ski_summary(ski), "pressure": summary, "out": str(out)})
+        result = {"ski": ski_summary(ski), "pressure": summary, "out": str(out)}
+        if not args.no_turn:
+            result["turn"] = _turn(out, progress=None)[0]
+        _common.emit_json(result)
         return 0
     print("skisim demo: the default ski and seed 000's static load case\n")
     describe_ski(cfg, out=out)
@@ -62,6 +84,33 @@ def run(args) -> int:
     print("Seed 000 case: edge angle 58 deg prescribed, Fz = 2 kN, My = 20 N m, hard snow "
           "(the model finds Mx)")
     solve_and_report(cfg, out=out)
+    if not args.no_turn:
+        print("\nSeed 001 case: the sledge's turn on the real ski (carver170), edge angle 35 deg, "
+              "v0 = 1 m/s, 15 deg slope")
+        summary, paths = _turn(out, progress=True)
+        from .turn import turn_rows
+
+        _common.print_table(turn_rows(summary), title="Sledge turn (seed 001)")
+        for path in paths:
+            print(f"  wrote {path}")
     print(f"\nResults and figures in {out}/ (config.json, ski.png, pressure.nc, summary.json, "
-          "pressure_map.png, pressure_profiles.png)")
+          "pressure_map.png, pressure_profiles.png"
+          + ("" if args.no_turn else "; turn/: turn.nc, track.png, forces.png, stiffness.png")
+          + ")")
     return 0
+
+
+def _turn(out, progress):
+    """Seed 001's sledge turn into ``out/turn``: (summary, written paths)."""
+    import json
+
+    from skisim.dynamics.run import run_turn_config
+    from skisim.io.config import load_config
+
+    from .turn import write_turn_results
+
+    cfg = load_config(SEED001_TURN_CONFIG, command="turn")
+    summary, ds = run_turn_config(cfg, progress=progress)
+    ds.attrs["config"] = json.dumps(cfg, sort_keys=True)
+    ds.attrs["command"] = "turn"
+    return summary, write_turn_results(summary, ds, out / "turn")
