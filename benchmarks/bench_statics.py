@@ -57,10 +57,13 @@ def main() -> None:
                        default)
     sweep = time.perf_counter() - t0
     print(f"  100-case sweep over Fz      : {sweep:8.3f} s  ({sweep / 100 * 1e3:.2f} ms/case)")
-    t0 = time.perf_counter()
-    for fz in loads:
-        solve_pressure(ski, snow, StaticLoad(Fz=float(fz), My=20.0, Mx=0.035 * fz), default)
-    print(f"  100-case sweep, Mx mode     : {time.perf_counter() - t0:8.3f} s")
+    for lever in (0.025, 0.035):  # Mx / Fz; 35 mm is near the roll-over capacity (slow path)
+        t0 = time.perf_counter()
+        for fz in loads:
+            solve_pressure(ski, snow, StaticLoad(Fz=float(fz), My=20.0, Mx=lever * fz), default)
+        sweep = time.perf_counter() - t0
+        print(f"  100-case sweep, Mx = {lever * 1e3:.0f} mm x Fz: {sweep:8.3f} s  "
+              f"({sweep / 100 * 1e3:.1f} ms/case)")
 
 
 if __name__ == "__main__":

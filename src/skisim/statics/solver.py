@@ -393,6 +393,7 @@ def _newton(problem: _Problem, u, Mx, edge_mode, solver: PressureSolver):
     R, J, _ = problem.residual(u, Mx, jacobian=True)
     merit = _merit(problem, R, u, edge_mode, theta_target)
     abs_band = np.abs(problem.mesh.stiffness_band)
+    damped = 0  # consecutive iterations whose line search cut the step below 1/1000
     for it in range(1, solver.max_iterations + 1):
         # round-off floor of the residual: stiff skis (EI ~ 1e9 in the rigid limit) cannot
         # reach an absolute tolerance, so the test is relative to |K| |u|
@@ -421,6 +422,10 @@ def _newton(problem: _Problem, u, Mx, edge_mode, solver: PressureSolver):
             raise SolverError(f"line search failed at Newton iteration {it} "
                               f"(scaled residual {math.sqrt(merit):.3g})")
         u, Mx, merit = u_new, Mx_new, merit_new
+        damped = damped + 1 if alpha < 1e-3 else 0
+        if damped >= 8:  # crawling: this start will not converge, let the caller try another
+            raise SolverError(f"Newton's method stagnated at iteration {it} "
+                              f"(scaled residual {math.sqrt(merit):.3g})")
         step = max(float(np.max(np.abs(alpha * du[0::3]))) / 1e-3,
                    float(np.max(np.abs(alpha * du[2::3]))))
         R, J, _ = problem.residual(u, Mx, jacobian=True)
