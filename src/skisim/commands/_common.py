@@ -125,6 +125,19 @@ def format_value(value) -> str:
     return str(value)
 
 
+def summary_rows(summary: Mapping, spec) -> list[tuple[str, str]]:
+    """Table rows from a summary: ``spec`` holds (key, label, factor, unit); a factor of None
+    prints the value as it is; missing values are skipped."""
+    rows = []
+    for key, label, factor, unit in spec:
+        value = summary.get(key)
+        if value is None:
+            continue
+        text = str(value) if factor is None else format_value(value * factor)
+        rows.append((label, f"{text} {unit}".rstrip()))
+    return rows
+
+
 def print_table(rows: Mapping | Iterable, title: str | None = None, stream=None) -> None:
     """Print ``rows`` (a mapping or (key, value) pairs) as an aligned two-column table."""
     stream = stream or sys.stdout

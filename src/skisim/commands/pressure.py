@@ -37,13 +37,7 @@ def register(subparsers):
 
 
 def pressure_rows(summary: dict) -> list[tuple[str, str]]:
-    rows = []
-    for key, label, factor, unit in _ROWS:
-        value = summary.get(key)
-        if value is None:
-            continue
-        rows.append((label, f"{_common.format_value(value * factor)} {unit}".rstrip()))
-    return rows
+    return _common.summary_rows(summary, _ROWS)
 
 
 def write_pressure_results(summary: dict, ds, out) -> list:

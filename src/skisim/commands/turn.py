@@ -36,14 +36,7 @@ def register(subparsers):
 
 
 def turn_rows(summary: dict) -> list[tuple[str, str]]:
-    rows = []
-    for key, label, factor, unit in _ROWS:
-        value = summary.get(key)
-        if value is None:
-            continue
-        text = str(value) if factor is None else _common.format_value(value * factor)
-        rows.append((label, f"{text} {unit}".rstrip()))
-    return rows
+    return _common.summary_rows(summary, _ROWS)
 
 
 def write_turn_results(summary: dict, ds, out) -> list:
@@ -73,13 +66,7 @@ _SEQUENCE_ROWS = (
 
 
 def sequence_rows(summary: dict) -> list[tuple[str, str]]:
-    rows = []
-    for key, label, factor, unit in _SEQUENCE_ROWS:
-        value = summary.get(key)
-        if value is None:
-            continue
-        text = str(value) if factor is None else _common.format_value(value * factor)
-        rows.append((label, f"{text} {unit}".rstrip()))
+    rows = _common.summary_rows(summary, _SEQUENCE_ROWS)
     lo_hi = summary.get("penetration_range_m")
     if lo_hi:
         rows.append(("edge penetration", f"{lo_hi[0] * 1e3:.1f} - {lo_hi[1] * 1e3:.1f} mm"))

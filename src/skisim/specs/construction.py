@@ -14,31 +14,10 @@ import math
 from dataclasses import dataclass
 from dataclasses import field as _dc_field
 
+from ._checks import finite as _finite
+from ._checks import non_negative as _non_negative
+from ._checks import positive as _positive
 from .ski import SpecError
-
-
-def _finite(name: str, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise SpecError(name, value, "must be a number") from None
-    if not math.isfinite(v):
-        raise SpecError(name, value, "must be a finite number")
-    return v
-
-
-def _positive(name: str, value) -> float:
-    v = _finite(name, value)
-    if v <= 0:
-        raise SpecError(name, value, "must be positive")
-    return v
-
-
-def _non_negative(name: str, value) -> float:
-    v = _finite(name, value)
-    if v < 0:
-        raise SpecError(name, value, "must not be negative")
-    return v
 
 
 @dataclass(frozen=True)

@@ -9,23 +9,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ._checks import finite as _finite
+from ._checks import positive as _pos
 from .ski import SpecError
 
 __all__ = ["Sledge", "TurnScenario", "Scenario", "ContactSettings", "DynamicsSolver"]
-
-
-def _finite(name, value):
-    v = float(value)
-    if not math.isfinite(v):
-        raise SpecError(name, value, "must be a finite number")
-    return v
-
-
-def _pos(name, value, allow_zero=False):
-    v = _finite(name, value)
-    if v < 0 or (v == 0 and not allow_zero):
-        raise SpecError(name, value, "must not be negative" if allow_zero else "must be positive")
-    return v
 
 
 @dataclass(frozen=True)

@@ -5,17 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ._checks import positive as _positive
 from .ski import SpecError
-
-
-def _positive(name: str, value: float, *, allow_zero: bool = False) -> float:
-    v = float(value)
-    if not math.isfinite(v):
-        raise SpecError(name, value, "must be a finite number")
-    if v < 0 or (v == 0 and not allow_zero):
-        reason = "must not be negative" if allow_zero else "must be positive"
-        raise SpecError(name, value, reason)
-    return v
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,31 @@
+"""Cheap field checks shared by the specs; each raises :class:`SpecError` naming the field."""
+
+from __future__ import annotations
+
+import math
+
+from .ski import SpecError
+
+
+def finite(name: str, value) -> float:
+    """``value`` as a finite float."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise SpecError(name, value, "must be a number") from None
+    if not math.isfinite(v):
+        raise SpecError(name, value, "must be a finite number")
+    return v
+
+
+def positive(name: str, value, allow_zero: bool = False) -> float:
+    """``value`` as a finite float > 0 (>= 0 with ``allow_zero``)."""
+    v = finite(name, value)
+    if v < 0 or (v == 0 and not allow_zero):
+        raise SpecError(name, value, "must not be negative" if allow_zero else "must be positive")
+    return v
+
+
+def non_negative(name: str, value) -> float:
+    """``value`` as a finite float >= 0."""
+    return positive(name, value, allow_zero=True)
