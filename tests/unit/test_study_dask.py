@@ -61,8 +61,13 @@ def test_dask_run_resumes_from_the_cache_of_a_local_run(tmp_path, cluster):
 
 
 def dying_case(command, config):
-    """Count the call; on the chosen case, the first time only, kill this worker process."""
+    """Count the call; on the chosen case, the first time only, kill this worker process.
+
+    Each case takes 0.2 s, long against the client's fetch of a finished result, so that a
+    killed worker holds at most the result it is computing (with instant cases it could also
+    hold finished results not yet fetched, and the bound below would depend on timing)."""
     import os
+    import time
 
     counter = Path(config["test"]["counter"])
     with counter.open("a") as handle:
@@ -71,6 +76,7 @@ def dying_case(command, config):
     if config["load"]["Fz"] == 1300.0 and flag.exists():
         flag.unlink()
         os._exit(9)  # the worker process dies as if killed; its nanny starts a new one
+    time.sleep(0.2)
     return {"peak_pressure_Pa": config["load"]["Fz"] * 100.0}
 
 
