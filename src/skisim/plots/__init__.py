@@ -10,3 +10,16 @@ def figure_module():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def finish(fig, path, dpi: int = 150):
+    """Return ``fig`` when ``path`` is None; otherwise save it to ``path``, close it and
+    return the path."""
+    if path is None:
+        return fig
+    from pathlib import Path
+
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    figure_module().close(fig)
+    return path

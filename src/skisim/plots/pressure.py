@@ -3,20 +3,9 @@ deflection / twist / line load along the ski."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-from . import figure_module
-
-
-def _finish(fig, path, plt):
-    if path is None:
-        return fig
-    path = Path(path)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+from . import figure_module, finish
 
 
 def _resample_from_edge(p_kpa, from_edge_mm, depth_mm, n=160):
@@ -108,7 +97,7 @@ def plot_pressure_map(ds, path=None, levels: int = 12):
     ax.set_ylabel("eta, across the base [m]")
     zoom.set_xlabel("xi, distance from the tail end [m]")
     ax.legend(loc="upper right", fontsize=8, framealpha=0.8)
-    return _finish(fig, path, plt)
+    return finish(fig, path)
 
 
 def plot_pressure_profiles(ds, path=None):
@@ -140,4 +129,4 @@ def plot_pressure_profiles(ds, path=None):
         ax.axhline(0.0, color="0.5", lw=0.6)
     axes[-1].set_xlabel("xi, distance from the tail end [m]")
     axes[0].set_title("Along the ski", fontsize=10)
-    return _finish(fig, path, plt)
+    return finish(fig, path)

@@ -3,22 +3,11 @@ and the stiffness variants of the parameter study (Fig. 4). They draw; they comp
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-from . import figure_module
+from . import figure_module, finish
 
 __all__ = ["plot_trajectories", "plot_edge_program", "plot_stiffness_variants"]
-
-
-def _finish(plt, fig, path):
-    if path is None:
-        return fig
-    path = Path(path)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
 
 
 def plot_trajectories(runs, path=None, marker_interval=1.0):
@@ -57,7 +46,7 @@ def plot_trajectories(runs, path=None, marker_interval=1.0):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(f"trajectories (markers every {marker_interval:g} s)", fontsize=9)
-    return _finish(plt, fig, path)
+    return finish(fig, path)
 
 
 def plot_edge_program(ds, path=None):
@@ -78,7 +67,7 @@ def plot_edge_program(ds, path=None):
     ax.set_ylabel("edge angle [deg] (+ = left edge down)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    return _finish(plt, fig, path)
+    return finish(fig, path)
 
 
 def plot_stiffness_variants(ski, path=None, factors=(0.8, 1.2)):
@@ -94,4 +83,4 @@ def plot_stiffness_variants(ski, path=None, factors=(0.8, 1.2)):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     axes[-1].set_xlabel("xi, distance from the tail end [m]")
-    return _finish(plt, fig, path)
+    return finish(fig, path)

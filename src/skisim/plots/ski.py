@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from . import figure_module
+from . import figure_module, finish
 
 
 def plot_ski(ski, path=None):
@@ -42,9 +40,4 @@ def plot_ski(ski, path=None):
     axes[-1].set_xlabel("xi, distance from the tail end [m]")
     axes[0].set_title(f"{ski.name}: length {ski.length:.3f} m, mass {ski.mass:.3f} kg "
                       "(dashed: contact points, dotted: waist)", fontsize=9)
-    if path is None:
-        return fig
-    path = Path(path)
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    return path
+    return finish(fig, path)

@@ -6,22 +6,11 @@ Plot functions draw results; the fitted circle comes from :func:`skisim.analysis
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-from . import figure_module
+from . import figure_module, finish
 
 __all__ = ["plot_track", "plot_force_maps", "plot_stiffness"]
-
-
-def _finish(fig, path, plt):
-    if path is None:
-        return fig
-    path = Path(path)
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
 
 
 def plot_track(ds, summary: dict, path=None):
@@ -64,7 +53,7 @@ def plot_track(ds, summary: dict, path=None):
                  f"EI x{ds.attrs['stiffness_scale']:g} ({ds.attrs['status']})", fontsize=9)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
-    return _finish(fig, path, plt)
+    return finish(fig, path, dpi=130)
 
 
 def plot_force_maps(ds, path=None):
@@ -96,7 +85,7 @@ def plot_force_maps(ds, path=None):
     axes[0, 1].set_title("lateral (white: shear limit p* e reached)", fontsize=9)
     axes[0, 0].set_title("normal to the snow surface", fontsize=9)
     fig.tight_layout()
-    return _finish(fig, path, plt)
+    return finish(fig, path, dpi=130)
 
 
 def plot_stiffness(ds, path=None, scales=(0.5, 1.0, 2.0)):
@@ -112,4 +101,4 @@ def plot_stiffness(ds, path=None, scales=(0.5, 1.0, 2.0)):
     ax.legend()
     ax.set_title(f"Bending stiffness of {ds.attrs.get('ski_name', 'the ski')}", fontsize=9)
     fig.tight_layout()
-    return _finish(fig, path, plt)
+    return finish(fig, path, dpi=130)
