@@ -142,6 +142,16 @@ class _Recorder:
         self.n += 1
 
 
+def advance(ph, steps: int, check_interval: int) -> None:
+    """Advance the physics ``steps`` time steps, checking for divergence every
+    ``check_interval`` steps (and at the end)."""
+    while steps > 0:
+        chunk = min(steps, check_interval)
+        ph.step(chunk)
+        steps -= chunk
+        ph.check_divergence()
+
+
 def _progress_bar(progress, total):
     if progress is None or progress is False:
         return None
@@ -211,12 +221,7 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
     run0 = _time.perf_counter()
     try:
         for _ in range(n_records):
-            steps = per_record
-            while steps > 0:
-                chunk = min(steps, solver.check_interval)
-                ph.step(chunk)
-                steps -= chunk
-                ph.check_divergence()
+            advance(ph, per_record, solver.check_interval)
             rec.record()
             if update:
                 update(ph.time, scenario.duration)

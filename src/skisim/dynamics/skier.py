@@ -49,6 +49,7 @@ from ..specs.skier import EdgeProgram, SequenceScenario, Skier
 from . import kernel as kn
 from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
 from .physics import DivergenceError, SkiPhysics
+from .simulate import advance
 
 __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
            "run_skier_case", "default_skier_solver", "mounting_xi", "STATUS_COMPLETED"]
@@ -676,12 +677,7 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
     airborne = 0
     try:
         for _ in range(n_records):
-            steps = per_record
-            while steps > 0:
-                chunk = min(steps, solver.check_interval)
-                ph.step(chunk)
-                steps -= chunk
-                ph.check_divergence()
+            advance(ph, per_record, solver.check_interval)
             rec.record()
             if update:
                 update(ph.time, scenario.duration)
