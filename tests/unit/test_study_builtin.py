@@ -49,6 +49,17 @@ def test_examples_copy_is_the_builtin_study():
     assert from_file == by_name  # same configs, hence the same cache keys
 
 
+def test_examples_copy_is_the_builtin_seed002_study():
+    from skisim.studies.builtin import builtin_document
+
+    with (EXAMPLES / "seed002_table1.toml").open("rb") as handle:
+        shipped = tomllib.load(handle)
+    assert shipped == builtin_document("seed002-table1")
+    from_file = resolve_cases(load_study(EXAMPLES / "seed002_table1.toml"))
+    by_name = resolve_cases(load_study("seed002-table1"))
+    assert from_file == by_name and len(by_name) == 42
+
+
 def test_builtin_base_is_the_seed001_reference_case():
     from skisim.studies.seed001 import BASE_CONFIG
 
