@@ -4,6 +4,7 @@ The turns themselves take seconds each; here a stand-in case function returns tu
 so that the wiring (names, cases, hook, files) is checked in well under a second.
 """
 
+import json
 import math
 import tomllib
 from pathlib import Path
@@ -57,7 +58,12 @@ def test_examples_copy_is_the_builtin_seed002_study():
     assert shipped == builtin_document("seed002-table1")
     from_file = resolve_cases(load_study(EXAMPLES / "seed002_table1.toml"))
     by_name = resolve_cases(load_study("seed002-table1"))
-    assert from_file == by_name and len(by_name) == 42
+    # TOML puts the [axes] keys before the [[axes.zip]] tables, so the grid is enumerated in
+    # another order; the set of resolved cases (hence of cache keys) is the same
+    def as_set(cases):
+        return sorted(json.dumps(c, sort_keys=True) for c in cases)
+
+    assert len(by_name) == 42 and as_set(from_file) == as_set(by_name)
 
 
 def test_builtin_base_is_the_seed001_reference_case():
