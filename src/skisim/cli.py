@@ -19,15 +19,7 @@ COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", 
 
 
 def _load_commands() -> list:
-    modules = []
-    for name in COMMAND_MODULES:
-        full = f"skisim.commands.{name}"
-        try:
-            modules.append(importlib.import_module(full))
-        except ModuleNotFoundError as exc:
-            if exc.name != full:  # a missing dependency inside the module is a real error
-                raise
-    return modules
+    return [importlib.import_module(f"skisim.commands.{name}") for name in COMMAND_MODULES]
 
 
 def build_parser() -> argparse.ArgumentParser:
