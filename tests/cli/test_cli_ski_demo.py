@@ -127,10 +127,12 @@ def test_netcdf_safe_attrs():
     assert not math.isnan(attrs["x"])
 
 
-def test_cli_skips_only_a_missing_command_module(monkeypatch):
+def test_cli_loads_every_command_module_and_a_missing_one_is_an_error(monkeypatch):
+    names = [m.__name__.rsplit(".", 1)[1] for m in cli_module._load_commands()]
+    assert names == list(cli_module.COMMAND_MODULES)
     monkeypatch.setattr(cli_module, "COMMAND_MODULES", ("ski", "no_such_command"))
-    names = [m.__name__ for m in cli_module._load_commands()]
-    assert names == ["skisim.commands.ski"]
+    with pytest.raises(ModuleNotFoundError):
+        cli_module._load_commands()
 
 
 def test_version_and_help(cli):

@@ -9,7 +9,7 @@ from . import _common
 
 def register(subparsers):
     parser = subparsers.add_parser(
-        "model", help="write the MuJoCo model (MJCF) of the configured sledge",
+        "model", help="write the MuJoCo model (MJCF) of the configured sledge or skier",
         description="Build the seed-001 sledge (segmented skis, hinges with EI/l and GJ/l, "
                     "springref camber) at its start pose and write it as MJCF, to open in "
                     "MuJoCo's viewer (python -m mujoco.viewer --mjcf out.xml). The snow forces "

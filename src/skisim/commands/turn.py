@@ -26,11 +26,13 @@ _ROWS = (
 
 def register(subparsers):
     parser = subparsers.add_parser(
-        "turn", help="simulate the sledge's carved/skidded turn (seed 001)",
-        description="Simulate the seed-001 ski sledge on MuJoCo: two segmented skis at a fixed "
-                    "edge angle on a plane slope with the hypoplastic snow contact. --out DIR "
-                    "writes turn.nc, summary.json, track.png (Fig. 3), forces.png (Fig. 4) and "
-                    "stiffness.png (Fig. 2).")
+        "turn", help="simulate the sledge's turn (seed 001) or the skier's turns (seed 002)",
+        description="Simulate on MuJoCo with the hypoplastic snow contact: [scenario] model = "
+                    "\"sledge\" (default) is seed 001's ski sledge, two segmented skis at a fixed "
+                    "edge angle; --out DIR writes turn.nc, summary.json, track.png (Fig. 3), "
+                    "forces.png (Fig. 4) and stiffness.png (Fig. 2). model = \"skier\" is seed "
+                    "002's skier linking turns; --out writes turn.nc, summary.json, "
+                    "trajectory.png (Fig. 5), edge_program.png (Fig. 3), stiffness.png (Fig. 4).")
     _common.add_common_options(parser)
     return parser
 
