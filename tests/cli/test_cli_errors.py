@@ -162,3 +162,24 @@ def test_solver_failure_is_status_1_with_one_line(cli, monkeypatch):
     assert status == 1 and out == ""
     assert err.strip().splitlines() == [
         "error: SolverError: Newton's method did not converge in 60 iterations"]
+
+
+@pytest.mark.parametrize(
+    "example, overrides, words",
+    [
+        ("seed002_sequence.toml", ['scenario.edge_angle="30 deg"'],
+         ("scenario.edge_angle", "skier")),
+        ("seed001_sledge.toml", ["scenario.first_turn=right"], ("scenario.first_turn", "sledge")),
+        ("seed001_sledge.toml", ['scenario.edge_angle="95 deg"'], ("scenario.edge_angle",)),
+        ("seed002_sequence.toml", ["scenario.model=bobsleigh"], ("scenario.model",)),
+        ("seed002_sequence.toml", ['program.outer="2 kN"'], ("program.outer", "unit")),
+        ("seed001_sledge.toml", ["sledge.mass=-75"], ("sledge.mass",)),
+    ],
+)
+def test_bad_turn_input(cli, example, overrides, words):
+    """Bad dynamics input stops before any simulation: exit 2, one line naming the field."""
+    args = ["turn", EXAMPLES / example]
+    for item in overrides:
+        args += ["--set", item]
+    status, out, err = cli(*args)
+    assert_clean_error(status, out, err, *words)
