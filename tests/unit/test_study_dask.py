@@ -17,7 +17,8 @@ TIMING = ("solve_time_s", "case_wall_time_s")
 
 @pytest.fixture(scope="module")
 def cluster():
-    distributed = pytest.importorskip("distributed")
+    import distributed  # a hard dependency: a missing install must fail, not skip
+
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   protocol="tcp://", host="127.0.0.1",
                                   dashboard_address=None) as local_cluster:
