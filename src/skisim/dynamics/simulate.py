@@ -78,20 +78,28 @@ def prepare_sledge(scenario: TurnScenario, ski: Ski, snow: Snow | None, slope: S
     d.qpos[3:7] = _yaw_quat(phi)
     d.qvel[:] = 0.0
     mujoco.mj_forward(m, d)
+    settle_at_rest(ph, snow, contact, solver, slope, settle)
+    return ph
+
+
+def settle_at_rest(ph, snow, contact, solver, slope, settle: bool = True) -> None:
+    """Let the placed model settle under the slope-normal gravity only: damped snow
+    (``solver.settle_damping``) and joint damping times ``settle_joint_damping_factor`` for
+    ``solver.settle_time``; then restore both, zero the velocities and reset the clock. The
+    slope-normal gravity stays set (``launch`` switches on the full gravity)."""
+    m, d = ph.model, ph.data
     m.opt.gravity[:] = (0.0, 0.0, -GRAVITY * math.cos(slope.inclination))
     if settle and snow is not None and solver.settle_time > 0:
         ph.set_snow(snow, normal_damping=solver.settle_damping)
         damping = m.dof_damping.copy()
         m.dof_damping[:] = damping * solver.settle_joint_damping_factor
-        n = int(round(solver.settle_time / m.opt.timestep))
-        ph.step(n)
+        ph.step(int(round(solver.settle_time / m.opt.timestep)))
         ph.check_divergence()
         m.dof_damping[:] = damping
         ph.set_snow(snow, normal_damping=contact.normal_damping)
     d.qvel[:] = 0.0
     d.time = 0.0
     mujoco.mj_forward(m, d)
-    return ph
 
 
 def launch(ph: SkiPhysics, v0: float):

@@ -49,7 +49,7 @@ from ..specs.skier import EdgeProgram, SequenceScenario, Skier
 from . import kernel as kn
 from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
 from .physics import DivergenceError, SkiPhysics
-from .simulate import advance
+from .simulate import advance, settle_at_rest
 
 __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
            "run_skier_case", "default_skier_solver", "mounting_xi", "STATUS_COMPLETED"]
@@ -492,20 +492,9 @@ def prepare_skier(ski: Ski, snow: Snow | None, slope: Slope, skier: Skier | None
         lowest = _lowest_edge_height(d, ph)
         q[ph.carrier_qadr[2]] += -e0 - lowest
     mujoco.mj_forward(m, d)
-    m.opt.gravity[:] = (0.0, 0.0, -GRAVITY * math.cos(slope.inclination))
-    if settle and snow is not None and solver.settle_time > 0:
-        ph.set_snow(snow, normal_damping=solver.settle_damping)
-        damping = m.dof_damping.copy()
-        m.dof_damping[:] = damping * solver.settle_joint_damping_factor
-        ph.frozen = True              # the targets stay at the start pose while settling
-        ph.step(int(round(solver.settle_time / m.opt.timestep)))
-        ph.frozen = False
-        ph.check_divergence()
-        m.dof_damping[:] = damping
-        ph.set_snow(snow, normal_damping=contact.normal_damping)
-    d.qvel[:] = 0.0
-    d.time = 0.0
-    mujoco.mj_forward(m, d)
+    ph.frozen = True              # the targets stay at the start pose while settling
+    settle_at_rest(ph, snow, contact, solver, slope, settle)
+    ph.frozen = False
     return ph
 
 
