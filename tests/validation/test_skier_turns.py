@@ -54,19 +54,89 @@ def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
     assert m["shear_force_middle_N"] == pytest.approx(m["lateral_demand_middle_N"], rel=0.10)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 10.69 m vs Howe 9.78 m for the model's 1.76 mm "
-                   "mean penetration (+9 %). The loaded ski's edge lies in the snow along its "
-                   "length (edge circle 10.0-10.1 m), but seed 002's one-sided shear law (eq 5: "
-                   "only outward motion is resisted) leaves the afterbody without side force and "
-                   "the track runs wider than the edge; also with edge angles matched to the "
-                   "stance (10.50 / 10.76 vs 9.80 / 10.11 m). See also "
-                   "test_groove_shear_on_hard_snow_carves_the_howe_radius")
+@pytest.mark.xfail(strict=True, reason="measured 10.69 m (right ski's track) vs Howe 9.79 m for "
+                   "the 1.76 mm mean penetration of the other ski (+9 %). Howe's D is the waist's "
+                   "depth below the tip and tail contacts, not a mean depth: on this snow the "
+                   "whole edge sinks 1-2.6 mm, which bends nothing. The exact statics at the "
+                   "same load miss this reading too (10.33 vs 9.81 m at 377 N, +5.3 %). The "
+                   "fair reading is test_hard_snow_track_follows_the_howe_radius_of_its_cutting_"
+                   "edge (docs/theory/skier.md, 'Howe on hard snow')")
 def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
     ds, theta, m = hard_snow_turn
     r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, m["mean_penetration_m"],
                             ds.attrs["sidecut_depth_m"]))
     # issue 4 sec 4: within 5 % of the Howe radius for the model's penetration
     assert m["mean_radius_m"] == pytest.approx(r_h, rel=0.05)
+
+
+def _howe_radius_of_depth_profile(xi, depth, theta, sidecut_radius):
+    """Howe's carving radius of an edge segment from its own depth profile. [m]
+
+    Parameters
+    ----------
+    xi : array
+        Stations of the sub-segments, in contact (depth > 0). [m]
+    depth : array
+        Edge penetration normal to the snow surface at ``xi``. [m]
+    theta : float
+        Edge angle. [rad]
+    sidecut_radius : float
+        Sidecut radius r_s. [m]
+
+    Notes
+    -----
+    An edge with sidecut curvature 1/r_s in the base plane and bending curvature 1/R_b normal
+    to it, tilted by theta, has the curvature cos(theta)/r_s + sin(theta)/R_b in the snow plane
+    and sin(theta)/r_s - cos(theta)/R_b = e'' in its depth e(xi) below the snow surface.
+    Eliminating R_b: 1/r = 1/(r_s cos theta) - tan(theta) e''. With a parabolic depth whose
+    waist lies D below the ends of the chord c (e'' = -8 D / c^2, c^2 = 8 r_s s) this is Howe's
+    r = r_s cos(theta) / (1 + D sin(theta) / s); e'' is here the parabola fitted to e(xi).
+    """
+    curvature = 2.0 * np.polyfit(xi, depth, 2)[0]
+    return 1.0 / (1.0 / (sidecut_radius * math.cos(theta)) - math.tan(theta) * curvature)
+
+
+def test_hard_snow_track_follows_the_howe_radius_of_its_cutting_edge(hard_snow_turn):
+    """Issue 4 sec 4, read with Howe's D (the depth profile), per ski: the ski that takes the
+    snow's side force runs on the Howe radius of its own forebody (binding to shovel contact).
+
+    On very hard snow the beam-on-snow length (4 EI / (H e / tan theta))^(1/4) is 0.2-0.28 m,
+    a fifth of the contact length: the bending concentrates under the boot and the bending
+    moment, hence the bending curvature, falls to zero towards tip and tail, so the edge is no
+    circle (its fore- and afterbody are flatter than a circle through the whole edge). With
+    seed 002's one-sided shear only the part of the edge that the track pushes outwards takes
+    side force: the forebody of the ski whose forebody is the flattest. The two skis cannot
+    both follow their own edges (the stance holds them 0.27 m apart across the track); the
+    other ski runs inside its edge, without side force."""
+    ds, theta, m = hard_snow_turn
+    turn, _ = _first_turn(ds)
+    sl = slice(turn["start"], turn["stop"])
+    window = (turn["beta"] >= math.radians(60)) & (turn["beta"] <= math.radians(120))
+    xi = ds["xi"].values
+    middle = 0.5 * (ds.attrs["tail_contact_xi_m"] + ds.attrs["shovel_contact_xi_m"])
+    shear = -turn["direction"] * ds["lateral_mean"].values[sl][window].mean(axis=0)
+    cutting = int(np.argmax(shear))
+    # the side force sits on one ski (measured 536 of 559 N on the outer ski)
+    assert shear[cutting] > 0.8 * shear.sum()
+    depth = ds["penetration"].values[sl][window][:, cutting].astype(float).mean(axis=0)
+    forebody = (xi >= middle) & (xi <= ds.attrs["shovel_contact_xi_m"]) & (depth > 0)
+    edge = float(np.abs(ds["edge_angle"].values[sl][window][:, cutting]).mean())
+    r_howe = _howe_radius_of_depth_profile(xi[forebody], depth[forebody], edge,
+                                           ds.attrs["sidecut_radius_m"])
+    track = turn_radius_fit(ds["track_x"].values[sl, cutting],
+                            ds["track_y"].values[sl, cutting], turn["beta"])
+    # measured +0.7 % (10.687 vs 10.611 m); over 25 deg, EI x 0.5, H 3e7, v0 8.2 m/s the
+    # cutting ski lies within -1.2 ... +1.3 %: 3 % covers the parabola fitted to a depth
+    # profile that is not quite parabolic (against circles through the model's edge points
+    # it gives 10.12 / 10.61 m for 10.17 / 10.74 m)
+    assert track["radius"] == pytest.approx(r_howe, rel=0.03)
+    # and it is not the whole edge's Howe radius: the depth parabola over the full contact
+    # length gives 10.05 m, 6 % tighter (the edge is bent most under the boot)
+    whole = (xi >= ds.attrs["tail_contact_xi_m"]) & (xi <= ds.attrs["shovel_contact_xi_m"])
+    whole &= depth > 0
+    r_whole = _howe_radius_of_depth_profile(xi[whole], depth[whole], edge,
+                                            ds.attrs["sidecut_radius_m"])
+    assert track["radius"] > 1.03 * r_whole
 
 
 def test_lower_shear_strength_gives_a_larger_radius(ski):
