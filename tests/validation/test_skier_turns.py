@@ -125,13 +125,14 @@ def test_hard_snow_track_follows_the_howe_radius_of_its_cutting_edge(hard_snow_t
                                            ds.attrs["sidecut_radius_m"])
     track = turn_radius_fit(ds["track_x"].values[sl, cutting],
                             ds["track_y"].values[sl, cutting], turn["beta"])
-    # measured +0.7 % (10.687 vs 10.611 m); over 25 deg, EI x 0.5, H 3e7, v0 8.2 m/s the
-    # cutting ski lies within -1.2 ... +1.3 %: 3 % covers the parabola fitted to a depth
-    # profile that is not quite parabolic (against circles through the model's edge points
-    # it gives 10.12 / 10.61 m for 10.17 / 10.74 m)
-    assert track["radius"] == pytest.approx(r_howe, rel=0.03)
+    # issue 4's 5 %. Measured +0.7 % (10.687 vs 10.611 m); over 25 deg, EI x 0.5, H 3e7,
+    # v0 8.2 m/s, part mass 2 kg, GJ x 10, stance 1 mm the cutting ski lies within -1.2 ...
+    # +1.6 %, with the CoM 5 cm behind the mounting point -4.7 % (the forebody parabola is
+    # a proxy for the part that cuts); on the skidding seed-002 snow it fails by +22 %
+    assert track["radius"] == pytest.approx(r_howe, rel=0.05)
     # and it is not the whole edge's Howe radius: the depth parabola over the full contact
-    # length gives 10.05 m, 6 % tighter (the edge is bent most under the boot)
+    # length gives 10.05 m, the track is 6.4 % wider (the edge is bent most under the boot;
+    # 2.8-7.2 % in the variants above, the least on the EI x 0.5 ski)
     whole = (xi >= ds.attrs["tail_contact_xi_m"]) & (xi <= ds.attrs["shovel_contact_xi_m"])
     whole &= depth > 0
     r_whole = _howe_radius_of_depth_profile(xi[whole], depth[whole], edge,
