@@ -189,16 +189,19 @@ def _make_numba_kernel():
         f1 = params[P_F1]
         f2 = params[P_F2]
         rule = int(params[P_RULE])
-        v_shear = params[P_V_SHEAR]
-        v_fric = params[P_V_FRICTION]
+        inv_v_shear = 1.0 / params[P_V_SHEAR]
+        v_fric2 = params[P_V_FRICTION] ** 2
         c_damp = params[P_DAMPING]
         smooth = params[P_SMOOTH] > 0.5
         K = sub_int.shape[0]
         # zero the rows this kernel owns
-        for k in range(K):
+        last = -1
+        for k in range(K):             # the rows of one segment are consecutive
             b = sub_int[k, 0]
-            for j in range(6):
-                xfrc[b, j] = 0.0
+            if b != last:
+                for j in range(6):
+                    xfrc[b, j] = 0.0
+                last = b
         drag_body = int(params[P_DRAG_BODY])
         if drag_body >= 0:
             for j in range(6):
@@ -220,36 +223,33 @@ def _make_numba_kernel():
             dyx = 0.0
             dyy = 0.0
             dyz = 0.0
-            a = s / seg_len
             if smooth:
+                inv_len = 1.0 / seg_len
+                a = s * inv_len
                 other = -1
                 if a > 0 and nb >= 0:
                     other = nb
                 elif a < 0 and pb >= 0:
                     other = pb
+                    inv_len = -inv_len          # dy = (y - y_prev) / seg_len
                 if other >= 0:
                     w = abs(a)
                     oyx = xmat[other, 1]
                     oyy = xmat[other, 4]
                     oyz = xmat[other, 7]
-                    if other == nb:
-                        dyx = (oyx - yx) / seg_len
-                        dyy = (oyy - yy) / seg_len
-                        dyz = (oyz - yz) / seg_len
-                    else:
-                        dyx = (yx - oyx) / seg_len
-                        dyy = (yy - oyy) / seg_len
-                        dyz = (yz - oyz) / seg_len
-                    yx = (1 - w) * yx + w * oyx
-                    yy = (1 - w) * yy + w * oyy
-                    yz = (1 - w) * yz + w * oyz
-                    ny = np.sqrt(yx * yx + yy * yy + yz * yz)
-                    yx /= ny
-                    yy /= ny
-                    yz /= ny
-                    dyx /= ny
-                    dyy /= ny
-                    dyz /= ny
+                    dyx = (oyx - yx) * inv_len
+                    dyy = (oyy - yy) * inv_len
+                    dyz = (oyz - yz) * inv_len
+                    yx += w * (oyx - yx)
+                    yy += w * (oyy - yy)
+                    yz += w * (oyz - yz)
+                    inv_ny = 1.0 / np.sqrt(yx * yx + yy * yy + yz * yz)
+                    yx *= inv_ny
+                    yy *= inv_ny
+                    yz *= inv_ny
+                    dyx *= inv_ny
+                    dyy *= inv_ny
+                    dyz *= inv_ny
             cx = xpos[b, 0] + exx * s
             cy = xpos[b, 1] + exy * s
             cz = xpos[b, 2] + exz * s
@@ -334,15 +334,15 @@ def _make_numba_kernel():
                     Fp = H * L * area * factor * max(0.0, 1.0 + c_damp * (-vz))
                 tx = scratch[k, 6]
                 ty = scratch[k, 7]
-                tn = np.sqrt(tx * tx + ty * ty)
-                tx /= tn
-                ty /= tn
+                inv_tn = 1.0 / np.sqrt(tx * tx + ty * ty)
+                tx *= inv_tn
+                ty *= inv_tn
                 nx = ty
                 ny_ = -tx
                 v_lat = vx * nx + vy * ny_
                 v_tan = vx * tx + vy * ty
-                ramp_r = min(1.0, max(0.0, v_lat / v_shear))
-                ramp_l = min(1.0, max(0.0, -v_lat / v_shear))
+                ramp_r = min(1.0, max(0.0, v_lat * inv_v_shear))
+                ramp_l = min(1.0, max(0.0, -v_lat * inv_v_shear))
                 cap_r = pstar * max(dL, 0.0) * L
                 cap_l = pstar * max(dR, 0.0) * L
                 F_lat = -cap_r * ramp_r + cap_l * ramp_l
@@ -353,7 +353,7 @@ def _make_numba_kernel():
                     use = ramp_l
                 speed = np.sqrt(vx * vx + vy * vy)
                 mu = mu0 + mu1 * speed
-                F_f = -mu * Fp * v_tan / np.sqrt(v_tan * v_tan + v_fric * v_fric)
+                F_f = -mu * Fp * v_tan / np.sqrt(v_tan * v_tan + v_fric2)
                 fx = F_lat * nx + F_f * tx
                 fy = F_lat * ny_ + F_f * ty
                 fz = Fp
@@ -392,7 +392,93 @@ def _make_numba_kernel():
     return kernel
 
 
+def project_wrenches_reference(wrench, xipos, subtree_com, body_rootid, body_parentid,
+                               dof_bodyid, cdof):
+    """Generalised forces of body wrenches: Q = sum_b J_b^T (f_b, tau_b), the numpy reference.
+
+    Parameters
+    ----------
+    wrench : array (nbody, 6)
+        Force [N] at each body's mass centre ``xipos`` and torque [N m] (``xfrc_applied``'s
+        convention).
+    xipos, subtree_com, cdof : arrays
+        ``MjData`` fields (after ``mj_step1``): mass centres [m], subtree mass centres [m] and
+        the dofs' motion axes in the com-based frame of their tree ([rad], [m]).
+    body_rootid, body_parentid, dof_bodyid : arrays of int
+        ``MjModel`` fields.
+
+    Returns
+    -------
+    array (nv,)
+        Generalised force [N or N m].
+
+    Notes
+    -----
+    For dof i of body B, with the axis cdof_i = (w_i, v_i) about the tree's point c,
+    Q_i = sum over the bodies b in B's subtree of v_i . f_b + w_i . (tau_b + (xipos_b - c) x f_b):
+    the transpose of MuJoCo's point Jacobian J = v_i + w_i x (p - c), as in ``mj_applyFT``.
+    """
+    nbody = wrench.shape[0]
+    spatial = np.zeros((nbody, 6))
+    c = subtree_com[body_rootid]
+    spatial[:, 0:3] = wrench[:, 3:6] + np.cross(xipos - c, wrench[:, 0:3])
+    spatial[:, 3:6] = wrench[:, 0:3]
+    for b in range(nbody - 1, 0, -1):           # parents come before children
+        parent = body_parentid[b]
+        if parent > 0:
+            spatial[parent] += spatial[b]
+    return np.einsum("ij,ij->i", cdof, spatial[dof_bodyid])
+
+
+def _make_numba_projection():
+    import numba
+
+    @numba.njit(cache=True, fastmath=True, boundscheck=False)
+    def project(wrench, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid, cdof,
+                spatial, qfrc):
+        nbody = wrench.shape[0]
+        for b in range(nbody):
+            r = body_rootid[b]
+            rx = xipos[b, 0] - subtree_com[r, 0]
+            ry = xipos[b, 1] - subtree_com[r, 1]
+            rz = xipos[b, 2] - subtree_com[r, 2]
+            fx = wrench[b, 0]
+            fy = wrench[b, 1]
+            fz = wrench[b, 2]
+            spatial[b, 0] = wrench[b, 3] + ry * fz - rz * fy
+            spatial[b, 1] = wrench[b, 4] + rz * fx - rx * fz
+            spatial[b, 2] = wrench[b, 5] + rx * fy - ry * fx
+            spatial[b, 3] = fx
+            spatial[b, 4] = fy
+            spatial[b, 5] = fz
+        for b in range(nbody - 1, 0, -1):
+            parent = body_parentid[b]
+            if parent > 0:
+                for j in range(6):
+                    spatial[parent, j] += spatial[b, j]
+        for i in range(qfrc.shape[0]):
+            b = dof_bodyid[i]
+            q = 0.0
+            for j in range(6):
+                q += cdof[i, j] * spatial[b, j]
+            qfrc[i] = q
+
+    return project
+
+
 _NUMBA_KERNEL = None
+_NUMBA_PROJECTION = None
+
+
+def get_numba_projection():
+    """The compiled :func:`project_wrenches_reference`: ``project(wrench, xipos, subtree_com,
+    body_rootid, body_parentid, dof_bodyid, cdof, spatial, qfrc)`` writes Q into ``qfrc``
+    (``spatial`` is an (nbody, 6) work array). Cheaper than MuJoCo's ``xfrc_applied`` path,
+    which builds a full Jacobian per body (5.5 of the sledge's 26 us per step)."""
+    global _NUMBA_PROJECTION
+    if _NUMBA_PROJECTION is None:
+        _NUMBA_PROJECTION = _make_numba_projection()
+    return _NUMBA_PROJECTION
 
 
 def contact_forces_numba(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,

@@ -1,7 +1,11 @@
 """Physics wrapper: a compiled MuJoCo model plus the snow kernel, with domain-named accessors.
 
 One step is ``mj_step1`` -> one kernel call (reads ``xpos``, ``xmat``, ``xipos``, ``cvel``,
-``subtree_com``; writes ``xfrc_applied``) -> ``mj_step2`` (DESIGN.md section 5).
+``subtree_com``; writes each body's snow wrench) -> the wrenches' generalised forces into
+``qfrc_applied`` (``kernel.get_numba_projection``; MuJoCo's own ``xfrc_applied`` path builds a
+Jacobian per body and cost a fifth of the step) -> ``mj_step2`` (DESIGN.md section 5). The
+numpy reference path writes ``xfrc_applied`` and lets MuJoCo project, which is the check of
+the projection (``tests/unit/test_engine_loop.py``).
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ import numpy as np
 from ..snow import laws
 from ..specs import Snow
 from ..specs.dynamics import ContactSettings
+from . import engine
 from . import kernel as kn
 from .model import ModelLayout
 
@@ -30,6 +35,43 @@ class DivergenceError(RuntimeError):
         self.time, self.body, self.quantity, self.value = time, body, quantity, value
         super().__init__(f"simulation diverged at t = {time:.4f} s: body '{body}' has "
                          f"{quantity} = {value!r}; try a smaller solver.timestep")
+
+
+def _contact_and_project(kernel, project, xpos, xmat, xipos, cvel, subtree_com, body_rootid,
+                         sub_int, sub_float, ski_start, params, wrench, out, scratch,
+                         body_parentid, dof_bodyid, cdof, spatial, qfrc):
+    kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float, ski_start,
+           params, wrench, out, scratch)
+    project(wrench, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid, cdof, spatial,
+            qfrc)
+
+
+def _build_sledge_loop(step1, step2):
+    import numba
+
+    kernel = kn.get_numba_kernel()
+    project = kn.get_numba_projection()
+
+    @numba.njit(cache=False)
+    def run(n, mptr, dptr, xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int,
+            sub_float, ski_start, params, wrench, out, scratch, body_parentid, dof_bodyid, cdof,
+            spatial, qfrc):
+        for _ in range(n):
+            step1(mptr, dptr)
+            kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+                   ski_start, params, wrench, out, scratch)
+            project(wrench, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid, cdof,
+                    spatial, qfrc)
+            step2(mptr, dptr)
+
+    return run
+
+
+def compiled_sledge_loop():
+    """``run(n, model_ptr, data_ptr, *SkiPhysics.kernel_args())``: n steps of step1 -> numba
+    kernel -> projection -> step2 in one compiled call (:mod:`skisim.dynamics.engine`), or
+    None without the C step functions."""
+    return engine.compiled_loop("sledge", _build_sledge_loop)
 
 
 class SkiPhysics:
@@ -86,12 +128,20 @@ class SkiPhysics:
         self.frame_id = (name2id(mujoco.mjtObj.mjOBJ_BODY, layout.frame_body)
                          if layout.frame_body else -1)
         self.body_rootid = np.ascontiguousarray(m.body_rootid)
+        self.body_parentid = np.ascontiguousarray(m.body_parentid, dtype=np.int64)
+        self.dof_bodyid = np.ascontiguousarray(m.dof_bodyid, dtype=np.int64)
+        # the numba path writes the snow's body wrenches here and projects them into
+        # qfrc_applied itself (kernel.get_numba_projection); xfrc_applied stays zero
+        self.wrench = np.zeros((m.nbody, 6))
+        self.spatial = np.zeros((m.nbody, 6))
         self.out = np.zeros((self.sub_int.shape[0], kn.N_OUT))
         self.scratch = np.zeros((self.sub_int.shape[0], kn.N_SCRATCH))
         self.params = np.zeros(kn.N_PARAMS)
         self.set_snow(snow, drag_area)
         self.kernel_name = kernel
         self._kernel = kn.get_numba_kernel() if kernel == "numba" else None
+        self._project = kn.get_numba_projection() if kernel == "numba" else None
+        self._stepped = False      # the first step goes through the bindings (engine.py)
         # joint addresses of the hinges
         self.bend_qadr, self.bend_ref = [], []
         for chain in layout.chains:
@@ -134,15 +184,23 @@ class SkiPhysics:
         mujoco.mj_forward(self.model, d)
 
     # ------------------------------------------------------------------ stepping
+    def kernel_args(self) -> tuple:
+        """The arguments of the numba kernel followed by those of the projection, as bound
+        views of MjData's fixed buffers (each attribute access makes a new array object)."""
+        d = self.data
+        return (d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid, self.sub_int,
+                self.sub_float, self.ski_start, self.params, self.wrench, self.out, self.scratch,
+                self.body_parentid, self.dof_bodyid, d.cdof, self.spatial, d.qfrc_applied)
+
     def apply_contact(self):
-        """Compute the snow forces for the current (step1) state into ``xfrc_applied``."""
+        """Compute the snow forces for the current (step1) state: the numba path into
+        ``qfrc_applied`` (projected body wrenches), the numpy reference into ``xfrc_applied``
+        (MuJoCo projects them)."""
         d = self.data
         if self.snow is None:
             return
         if self._kernel is not None:
-            self._kernel(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid,
-                         self.sub_int, self.sub_float, self.ski_start, self.params,
-                         d.xfrc_applied, self.out, self.scratch)
+            _contact_and_project(self._kernel, self._project, *self.kernel_args())
         else:
             xfrc, out = kn.contact_forces_reference(
                 d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid, self.sub_int,
@@ -157,15 +215,17 @@ class SkiPhysics:
         m, d = self.model, self.data
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         if self._kernel is not None and self.snow is not None:
-            k = self._kernel
-            # MjData's array attributes are views of fixed memory: take them once
-            args = (d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid,
-                    self.sub_int, self.sub_float, self.ski_start, self.params, d.xfrc_applied,
-                    self.out, self.scratch)
+            args = self.kernel_args()
+            loop = compiled_sledge_loop() if self._stepped and n > 1 else None
+            if loop is not None:
+                loop(n, engine.model_pointer(m), engine.data_pointer(d), *args)
+                return
+            k, project = self._kernel, self._project
             for _ in range(n):
                 step1(m, d)
-                k(*args)
+                _contact_and_project(k, project, *args)
                 step2(m, d)
+            self._stepped = True
         else:
             for _ in range(n):
                 step1(m, d)

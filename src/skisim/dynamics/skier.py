@@ -46,6 +46,7 @@ from ..snow import laws
 from ..specs import Ski, Slope, Snow, SpecError
 from ..specs.dynamics import ContactSettings, DynamicsSolver
 from ..specs.skier import EdgeProgram, SequenceScenario, Skier
+from . import engine
 from . import kernel as kn
 from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
 from .physics import DivergenceError, SkiPhysics
@@ -230,6 +231,7 @@ def _make_step():
     import numba
 
     contact = kn.get_numba_kernel()
+    project = kn.get_numba_projection()
     evaluate = prog.compiled_evaluate()
     O_LATERAL, O_NORMAL, O_LAT_VEL = kn.O_LATERAL, kn.O_NORMAL, kn.O_LAT_VEL
     P_SHEAR, P_V_SHEAR = kn.P_SHEAR, kn.P_V_SHEAR
@@ -239,14 +241,13 @@ def _make_step():
     def control_and_contact(t_next, qpos, qvel, eq_data, qfrc_applied, ctrl_index, program, state,
                             leg_params, tgt, xpos, xmat, xipos, cvel, subtree_com, body_rootid,
                             sub_int, sub_float, ski_start, params, xfrc, out, scratch,
-                            use_snow, acc):
+                            body_parentid, dof_bodyid, cdof, spatial, use_snow, acc):
         evaluate(t_next, qvel[ctrl_index[0]], qvel[ctrl_index[1]], qpos[ctrl_index[8]],
                  qvel[ctrl_index[2]], program, state)
         targets(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[0], leg_params[1],
                 leg_params[2], leg_params[3], tgt)
         for j in range(5):
             eq_data[ctrl_index[3 + j], 0] = tgt[j]
-        qfrc_applied[ctrl_index[2]] = state[prog.ST_SERVO_TORQUE]
         if use_snow:
             contact(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                     ski_start, params, xfrc, out, scratch)
@@ -295,6 +296,13 @@ def _make_step():
                 acc[i, 0] += lat
                 acc[i, 1] += nor
             acc[0, 2] += 1.0
+            # the snow's body wrenches (xfrc) as generalised forces: overwrites qfrc_applied
+            project(xfrc, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid, cdof,
+                    spatial, qfrc_applied)
+        else:
+            for i in range(qfrc_applied.shape[0]):
+                qfrc_applied[i] = 0.0
+        qfrc_applied[ctrl_index[2]] += state[prog.ST_SERVO_TORQUE]
 
     return control_and_contact
 
@@ -305,6 +313,33 @@ def get_step_function():
     if _STEP is None:
         _STEP = _make_step()
     return _STEP
+
+
+def _build_step_loop(step1, step2):
+    import numba
+
+    f = get_step_function()
+
+    @numba.njit(cache=False)
+    def run(n, mptr, dptr, t, dt, lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat,
+            xipos, cvel, subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out,
+            scratch, parent, dofbody, cdof, spatial, use_snow, acc):
+        for _ in range(n):
+            step1(mptr, dptr)
+            f(t + lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos, cvel,
+              subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out, scratch,
+              parent, dofbody, cdof, spatial, use_snow, acc)
+            step2(mptr, dptr)
+            t += dt
+
+    return run
+
+
+def get_step_loop():
+    """``run(n, model_ptr, data_ptr, t, dt, lead, *step_args)``: n steps of step1 -> the
+    per-step function -> step2 in one compiled call (:mod:`skisim.dynamics.engine`), or None
+    without the C step functions."""
+    return engine.compiled_loop("skier", _build_step_loop)
 
 
 class SkierPhysics(SkiPhysics):
@@ -384,17 +419,26 @@ class SkierPhysics(SkiPhysics):
         # MjData's arrays are fixed buffers: bind the views once (each attribute access makes
         # a new array object)
         qpos, qvel, xpos, xmat, xipos = d.qpos, d.qvel, d.xpos, d.xmat, d.xipos
-        cvel, subtree_com, xfrc = d.cvel, d.subtree_com, d.xfrc_applied
+        cvel, subtree_com, xfrc = d.cvel, d.subtree_com, self.wrench
+        parent, dofbody, cdof, spatial = self.body_parentid, self.dof_bodyid, d.cdof, self.spatial
         bodyroot, sub_int, sub_float, ski_start, params = args
         out, scratch = self.out, self.scratch
         t = d.time
+        loop = get_step_loop() if self._stepped and n > 1 else None
+        if loop is not None:
+            loop(n, engine.model_pointer(m), engine.data_pointer(d), t, dt, lead, qpos, qvel,
+                 eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos, cvel, subtree_com, bodyroot,
+                 sub_int, sub_float, ski_start, params, xfrc, out, scratch, parent, dofbody, cdof,
+                 spatial, use_snow, acc)
+            return
         for _ in range(n):
             step1(m, d)
             f(t + lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos, cvel,
               subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out, scratch,
-              use_snow, acc)
+              parent, dofbody, cdof, spatial, use_snow, acc)
             step2(m, d)
             t += dt
+        self._stepped = True
 
     # -------------------------------------------------------------- accessors
     def edge_angle(self) -> np.ndarray:
