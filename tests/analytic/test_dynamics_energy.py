@@ -37,6 +37,6 @@ def test_energy_error_is_first_order_in_the_time_step():
     dts = np.array([1e-4, 5e-5, 2.5e-5])
     drift = np.array([_energy_drift(dt) for dt in dts])
     order = np.polyfit(np.log(dts), np.log(drift), 1)[0]
-    # implicitfast without damping is semi-implicit Euler: energy error O(dt)
+    # MuJoCo's euler (and implicitfast) without damping is semi-implicit Euler: error O(dt)
     assert 0.8 < order < 1.3, (order, drift)
     assert drift[0] < 1e-3          # and small

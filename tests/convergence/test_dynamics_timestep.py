@@ -25,8 +25,8 @@ def test_turn_radius_converges_with_the_time_step():
         radii.append(summary["turn_radius_m"])
     r1, r2, r3 = radii
     order = math.log2(abs(r1 - r2) / abs(r2 - r3))
-    # implicitfast is first order; the measured order is about 1.5 (the radius is a fitted,
-    # time-averaged quantity)
+    # the integrator (euler, implicit in the joint damping) is first order; the measured order
+    # is about 1.5 (the radius is a fitted, time-averaged quantity)
     assert 0.7 < order < 2.5, (radii, order)
     # and the default dt = 2e-4 is converged far below the model's own uncertainty
     assert abs(r2 - r3) / r3 < 1e-3, radii

@@ -94,3 +94,16 @@ def test_compiled_skier_loop_reproduces_the_python_loop(monkeypatch):
         assert ds.attrs["status"] == "completed"
         tracks.append(ds["track_x"].values)
     assert np.array_equal(tracks[0], tracks[1])
+
+
+def test_euler_and_implicitfast_are_the_same_update_for_these_models(ski):
+    # the default integrator is euler because, with joint damping as the only velocity-
+    # dependent force, MuJoCo's euler solves (M + dt D) qacc = f exactly as implicitfast does
+    states = []
+    for integrator in ("euler", "implicitfast"):
+        ph = prepare_sledge(TurnScenario(), ski, SNOW, Slope(math.radians(15)), Sledge(),
+                            DynamicsSolver(integrator=integrator, settle_time=0.1))
+        launch(ph, 2.0)
+        ph.step(500)
+        states.append(ph.data.qpos.copy())
+    assert np.array_equal(states[0], states[1])

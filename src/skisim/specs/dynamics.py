@@ -186,7 +186,10 @@ class DynamicsSolver:
     timestep : float
         MuJoCo time step (DESIGN.md section 5: 2e-4 s, stable to about 3.5e-4 s). [s]
     integrator : str
-        MuJoCo integrator: "implicitfast" (default), "implicit" or "euler".
+        MuJoCo integrator: "euler" (default), "implicitfast" or "implicit". With joint damping
+        as the only velocity-dependent force, MuJoCo's Euler integrates it implicitly exactly
+        as implicitfast does, bit for bit here, about 2 us per step cheaper
+        (``docs/theory/dynamics.md``).
     segments : int
         Rigid segments per ski (seed 001: 19). [-]
     segment_layout : str
@@ -212,7 +215,7 @@ class DynamicsSolver:
     """
 
     timestep: float = 2.0e-4
-    integrator: str = "implicitfast"
+    integrator: str = "euler"
     segments: int = 19
     segment_layout: str = "equal"
     joint_damping_ratio: float = 2.0e-3
