@@ -51,31 +51,38 @@ def main():
     print(f"sledge: {m.nv} DOF, {ph.sub_int.shape[0]} contact sub-segments, "
           f"dt = {m.opt.timestep:g} s, integrator {solver.integrator}")
     kernel = ph._kernel
-    args_k = (d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, ph.body_rootid, ph.sub_int,
-              ph.sub_float, ph.ski_start, ph.params, d.xfrc_applied, ph.out, ph.scratch)
-    t_kernel = _best(lambda: kernel(*args_k), 2000)
+    kargs = ph.kernel_args()
+    t_kernel = _best(lambda: kernel(*kargs[:13]), 2000)
+    project = ph._project
+    t_project = _best(lambda: project(*kargs[10:11], *kargs[2:3], *kargs[4:6], *kargs[13:]),
+                      2000)
     d_free = mujoco.MjData(m)          # engine alone on a copy (no snow: free flight)
     mujoco.mj_copyData(d_free, m, d)
     d_free.xfrc_applied[:] = 0.0
     t_engine = _best(lambda: (mujoco.mj_step1(m, d_free), mujoco.mj_step2(m, d_free)), 2000)
     t_step = _best(lambda: ph.step(1), 2000)
+    t_loop = _best(lambda: ph.step(500), 4) / 500
     print(f"per step: engine (mj_step1 + mj_step2) {t_engine * 1e6:6.1f} us, "
-          f"numba kernel {t_kernel * 1e6:6.1f} us, full step {t_step * 1e6:6.1f} us")
+          f"numba kernel {t_kernel * 1e6:6.1f} us, wrench projection {t_project * 1e6:4.1f} us, "
+          f"one step from Python {t_step * 1e6:6.1f} us, in the compiled loop "
+          f"{t_loop * 1e6:6.1f} us")
     ph_np = prepare_sledge(scenario, ski, snow, slope, Sledge(),
                            DynamicsSolver(kernel="numpy"), settle=False)
     launch(ph_np, 1.0)
     t_np = _best(lambda: ph_np.step(1), 300, repeats=3)
     print(f"numpy reference kernel: full step {t_np * 1e6:6.1f} us "
           f"({t_np / t_step:.1f}x the numba step)")
-    print(f"=> {t_step / m.opt.timestep:.3f} s wall per s simulated (engine + kernel only)")
+    print(f"=> {t_loop / m.opt.timestep:.3f} s wall per s simulated (compiled loop only)")
 
-    ds = simulate_turn(TurnScenario(duration=7.5), ski, snow, slope, Sledge(), solver)
+    runs = [simulate_turn(TurnScenario(duration=7.5), ski, snow, slope, Sledge(), solver)
+            for _ in range(3)]
+    factors = sorted(r.attrs["simulated_s"] / r.attrs["run_wall_time_s"] for r in runs)
+    ds = runs[0]
     sim = ds.attrs["simulated_s"]
     print(f"simulate_turn (35 deg, v0 = 1 m/s, carver170): {sim:.2f} s simulated "
-          f"(status {ds.attrs['status']}), run {ds.attrs['run_wall_time_s']:.2f} s wall "
-          f"= {ds.attrs['run_wall_time_s'] / sim:.3f} s wall per s simulated "
-          f"({sim / ds.attrs['run_wall_time_s']:.1f}x real time); settling "
-          f"{ds.attrs['settle_wall_time_s']:.2f} s; total {ds.attrs['wall_time_s']:.2f} s")
+          f"(status {ds.attrs['status']}); 3 runs at {', '.join(f'{f:.2f}' for f in factors)}x "
+          f"real time (run phase; settling {ds.attrs['settle_wall_time_s']:.2f} s, total "
+          f"{ds.attrs['wall_time_s']:.2f} s per run)")
 
     fast = simulate_turn(TurnScenario(duration=7.5), ski, snow, slope, Sledge(),
                          DynamicsSolver(timestep=3.0e-4))

@@ -40,3 +40,14 @@ def test_divergence_names_time_body_and_value(sledge_physics):
             ph.check_divergence()
     finally:
         ph.data.qvel[:] = saved
+
+
+def test_divergence_on_a_non_finite_state(sledge_physics):
+    ph = sledge_physics
+    saved = ph.data.qpos.copy()
+    try:
+        ph.data.qpos[3] = float("nan")
+        with pytest.raises(DivergenceError, match=r"t = .* has a non-finite state"):
+            ph.check_divergence()
+    finally:
+        ph.data.qpos[:] = saved

@@ -22,11 +22,13 @@ from __future__ import annotations
 
 import ctypes
 import glob
+import math
 import os
 
 import mujoco
 
-__all__ = ["step_functions", "compiled_loop", "model_pointer", "data_pointer", "library_path"]
+__all__ = ["step_functions", "compiled_loop", "state_check", "model_pointer", "data_pointer",
+           "library_path"]
 
 _CACHE: dict = {}
 
@@ -80,3 +82,32 @@ def model_pointer(model) -> int:
 def data_pointer(data) -> int:
     """Address of the ``mjData`` behind a ``mujoco.MjData``."""
     return int(data._address)
+
+
+def _state_check_py(qpos, qvel, cvel, max_speed):
+    """-1 if the state is finite and no body is faster than ``max_speed``; else -2 for a
+    non-finite state or the index of the fastest body (above the limit)."""
+    for i in range(qpos.shape[0]):
+        if not math.isfinite(qpos[i]):
+            return -2
+    for i in range(qvel.shape[0]):
+        if not math.isfinite(qvel[i]):
+            return -2
+    worst = -1
+    top = max_speed * max_speed
+    for b in range(cvel.shape[0]):
+        v2 = cvel[b, 3] * cvel[b, 3] + cvel[b, 4] * cvel[b, 4] + cvel[b, 5] * cvel[b, 5]
+        if v2 > top:
+            top = v2
+            worst = b
+    return worst
+
+
+def state_check(qpos, qvel, cvel, max_speed) -> int:
+    """Compiled divergence test of a MuJoCo state (see ``_state_check_py``): one pass, no
+    temporaries (the numpy version cost 20 us every 50 steps)."""
+    if "state_check" not in _CACHE:
+        import numba
+
+        _CACHE["state_check"] = numba.njit(cache=True)(_state_check_py)
+    return _CACHE["state_check"](qpos, qvel, cvel, max_speed)

@@ -235,16 +235,15 @@ class SkiPhysics:
     def check_divergence(self):
         """Raise :class:`DivergenceError` if the state is not finite or a body is too fast."""
         d, m = self.data, self.model
-        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
-            bad = np.where(~np.isfinite(d.xpos).all(axis=1))[0]
-            body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(bad[0])) if bad.size \
+        bad = engine.state_check(d.qpos, d.qvel, d.cvel, self.max_speed)
+        if bad == -2:
+            rows = np.where(~np.isfinite(d.xpos).all(axis=1))[0]
+            body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(rows[0])) if rows.size \
                 else "?"
             raise DivergenceError(d.time, body, "a non-finite state", float("nan"))
-        speeds = np.linalg.norm(d.cvel[:, 3:6], axis=1)
-        i = int(np.argmax(speeds))
-        if speeds[i] > self.max_speed:
-            raise DivergenceError(d.time, mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, i),
-                                  "speed [m/s]", float(speeds[i]))
+        if bad >= 0:
+            raise DivergenceError(d.time, mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, bad),
+                                  "speed [m/s]", float(np.linalg.norm(d.cvel[bad, 3:6])))
         for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
                   mujoco.mjtWarning.mjWARN_BADQVEL):
             if d.warning[int(w)].number > 0:
@@ -295,8 +294,11 @@ class SkiPhysics:
         """Linear velocity of the frame body's mass centre. [m/s]"""
         d = self.data
         b = self.frame_id
-        r = d.xipos[b] - d.subtree_com[self.body_rootid[b]]
-        return d.cvel[b, 3:6] + np.cross(d.cvel[b, 0:3], r)
+        c = d.subtree_com[self.body_rootid[b]]
+        p = d.xipos[b]
+        w0, w1, w2, v0, v1, v2 = d.cvel[b]
+        r0, r1, r2 = p[0] - c[0], p[1] - c[1], p[2] - c[2]
+        return np.array([v0 + w1 * r2 - w2 * r1, v1 + w2 * r0 - w0 * r2, v2 + w0 * r1 - w1 * r0])
 
     def speed(self) -> float:
         """Speed of the frame body. [m/s]"""

@@ -28,6 +28,7 @@ from .. import __version__
 from ..snow import laws
 from ..specs import Ski, Slope, Snow
 from ..specs.dynamics import ContactSettings, DynamicsSolver, Sledge, TurnScenario
+from . import kernel as kn
 from .model import GRAVITY, build_sledge
 from .physics import DivergenceError, SkiPhysics
 
@@ -119,19 +120,15 @@ def launch(ph: SkiPhysics, v0: float):
 class _Recorder:
     def __init__(self, ph: SkiPhysics, n_max: int):
         self.ph = ph
-        ns, nx = ph.n_ski, ph.n_sub_per_ski
         self.n = 0
         self.time = np.zeros(n_max)
         self.pos = np.zeros((n_max, 3))
         self.vel = np.zeros((n_max, 3))
         self.heading = np.zeros(n_max)
         self.up = np.zeros((n_max, 3))
-        self.edge = np.zeros((n_max, ns))
-        self.depth = np.zeros((n_max, ns, nx), dtype=np.float32)
-        self.normal = np.zeros((n_max, ns, nx), dtype=np.float32)
-        self.lateral = np.zeros((n_max, ns, nx), dtype=np.float32)
-        self.use = np.zeros((n_max, ns, nx), dtype=np.float32)
-        self.local_edge = np.zeros((n_max, ns, nx), dtype=np.float32)
+        self.edge = np.zeros((n_max, ph.n_ski))
+        # the kernel's per-sub-segment outputs, one copy per record (split in fields())
+        self.raw = np.zeros((n_max,) + ph.out.shape, dtype=np.float32)
 
     def record(self):
         ph, i = self.ph, self.n
@@ -142,12 +139,16 @@ class _Recorder:
         self.heading[i] = ph.heading()
         self.up[i] = ph.frame_up()
         self.edge[i] = ph.edge_angle()
-        self.depth[i] = ph.penetration()
-        self.normal[i] = ph.normal_force()
-        self.lateral[i] = ph.lateral_force()
-        self.use[i] = ph.shear_utilisation()
-        self.local_edge[i] = ph.local_edge_angle()
+        self.raw[i] = ph.out
         self.n += 1
+
+    def fields(self) -> dict:
+        """Per sub-segment time series (time, ski, xi) from the recorded kernel outputs."""
+        shape = (self.n, self.ph.n_ski, -1)
+        col = lambda c: self.raw[: self.n, :, c].reshape(shape)  # noqa: E731
+        return {"depth": col(kn.O_DEPTH), "normal": col(kn.O_NORMAL),
+                "lateral": col(kn.O_LATERAL), "use": col(kn.O_SHEAR_USE),
+                "local_edge": np.arcsin(np.clip(col(kn.O_EDGE_SINE), -1.0, 1.0))}
 
 
 def advance(ph, steps: int, check_interval: int) -> None:
@@ -258,6 +259,7 @@ def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall,
         return xr.Variable(dims, data, {"units": units, "long_name": long_name})
 
     tsx = ("time", "ski", "xi")
+    f = rec.fields()
     data_vars = {
         "x": var(rec.pos[:n, 0], ("time",), "m", "frame mass centre, down the fall line"),
         "y": var(rec.pos[:n, 1], ("time",), "m", "frame mass centre, across the slope"),
@@ -271,14 +273,14 @@ def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall,
         "frame_tilt": var(np.arccos(np.clip(rec.up[:n, 2], -1, 1)), ("time",), "rad",
                           "tilt of the frame's vertical axis from the snow normal"),
         "edge_angle": var(rec.edge[:n], ("time", "ski"), "rad", "edge angle at the binding"),
-        "penetration": var(rec.depth[:n], tsx, "m", "edge penetration normal to the snow"),
-        "normal_force": var(rec.normal[:n], tsx, "N",
+        "penetration": var(f["depth"], tsx, "m", "edge penetration normal to the snow"),
+        "normal_force": var(f["normal"], tsx, "N",
                             "penetration force of the sub-segment, normal to the snow"),
-        "lateral_force": var(rec.lateral[:n], tsx, "N",
+        "lateral_force": var(f["lateral"], tsx, "N",
                              "shear force of the sub-segment in the snow plane, + = rightward"),
-        "shear_utilisation": var(rec.use[:n], tsx, "1",
+        "shear_utilisation": var(f["use"], tsx, "1",
                                  "shear force / p* e L (1 = at the shear limit)"),
-        "local_edge_angle": var(rec.local_edge[:n], tsx, "rad",
+        "local_edge_angle": var(f["local_edge"], tsx, "rad",
                                 "edge angle of the running surface at the sub-segment"),
     }
     ds = xr.Dataset(data_vars, coords={

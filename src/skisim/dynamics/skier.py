@@ -589,16 +589,16 @@ class _Recorder:
         self.k = {k: np.zeros((n_max, 2)) for k in _PER_SKI}
         nx = ph.n_sub_per_ski
         nj = len(ph.bend_qadr[0])
-        self.f = {k: np.zeros((n_max, 2, nx), dtype=np.float32) for k in
-                  ("penetration", "normal_force", "lateral_force", "shear_utilisation",
-                   "local_edge_angle")}
+        # the kernel's per-sub-segment outputs, one copy per record (split in fields())
+        self.raw = np.zeros((n_max,) + ph.out.shape, dtype=np.float32)
+        self.nx = nx
         self.bend = np.zeros((n_max, 2, nj), dtype=np.float32)
         self.twist = np.zeros((n_max, 2, len(ph.twist_qadr[0])), dtype=np.float32)
 
     def record(self):
         ph, i = self.ph, self.n
         d = ph.data
-        s, k, f = self.s, self.k, self.f
+        s, k = self.s, self.k
         q = d.qpos
         s["time"][i] = d.time
         pos = d.xipos[ph.skier_id]
@@ -632,15 +632,9 @@ class _Recorder:
         tp = ph.track_point()
         k["track_x"][i] = tp[:, 0]
         k["track_y"][i] = tp[:, 1]
-        f["penetration"][i] = ph.penetration()
-        normal = ph.normal_force()
-        lateral = ph.lateral_force()
-        f["normal_force"][i] = normal
-        f["lateral_force"][i] = lateral
-        f["shear_utilisation"][i] = ph.shear_utilisation()
-        f["local_edge_angle"][i] = ph.local_edge_angle()
-        k["normal_total"][i] = normal.sum(axis=1)
-        k["lateral_total"][i] = lateral.sum(axis=1)
+        self.raw[i] = ph.out
+        k["normal_total"][i] = ph.normal_force().sum(axis=1)
+        k["lateral_total"][i] = ph.lateral_force().sum(axis=1)
         sums = ph.force_sums
         steps = sums[0, 2]
         k["lateral_mean"][i] = sums[:, 0] / steps if steps else k["lateral_total"][i]
@@ -649,6 +643,14 @@ class _Recorder:
         self.bend[i] = ph.bend_deflection()
         self.twist[i] = ph.twist()
         self.n += 1
+
+    def fields(self) -> dict:
+        """Per sub-segment time series (time, ski, xi) from the recorded kernel outputs."""
+        shape = (self.n, 2, self.nx)
+        col = lambda c: self.raw[: self.n, :, c].reshape(shape)  # noqa: E731
+        return {"penetration": col(kn.O_DEPTH), "normal_force": col(kn.O_NORMAL),
+                "lateral_force": col(kn.O_LATERAL), "shear_utilisation": col(kn.O_SHEAR_USE),
+                "local_edge_angle": np.arcsin(np.clip(col(kn.O_EDGE_SINE), -1.0, 1.0))}
 
 
 def _progress(progress, total):
@@ -739,7 +741,7 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
 def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, contact, skier,
                 program, scenario, slope) -> xr.Dataset:
     n = rec.n
-    s, k, f = rec.s, rec.k, rec.f
+    s, k, f = rec.s, rec.k, rec.fields()
 
     def var(data, dims, units, long_name):
         return xr.Variable(dims, data, {"units": units, "long_name": long_name})
@@ -798,7 +800,7 @@ def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, con
         "local_edge_angle": ("rad", "edge angle of the running surface at the sub-segment"),
     }
     for name, (u, ln) in per_sub.items():
-        data_vars[name] = var(f[name][:n], TSX, u, ln)
+        data_vars[name] = var(f[name], TSX, u, ln)
     data_vars["bend_angle"] = var(rec.bend[:n], ("time", "ski", "joint"), "rad",
                                   "bending of the segment ahead relative to the one behind, "
                                   "minus the unloaded shape")
