@@ -54,13 +54,13 @@ def test_steady_turn_on_hard_strong_snow_follows_its_bent_edge(hard_snow_turn):
     assert m["shear_force_middle_N"] == pytest.approx(m["lateral_demand_middle_N"], rel=0.10)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 10.69 m (right ski's track) vs Howe 9.79 m for "
-                   "the 1.76 mm mean penetration of the other ski (+9 %). Howe's D is the waist's "
-                   "depth below the tip and tail contacts, not a mean depth: on this snow the "
-                   "whole edge sinks 1-2.6 mm, which bends nothing. The exact statics at the "
-                   "same load miss this reading too (10.33 vs 9.81 m at 377 N, +5.3 %). The "
-                   "fair reading is test_hard_snow_track_follows_the_howe_radius_of_its_cutting_"
-                   "edge (docs/theory/skier.md, 'Howe on hard snow')")
+@pytest.mark.xfail(strict=True, reason="measured 10.69 m (the loaded, outer ski's track) vs "
+                   "Howe 9.83 m for its 1.6 mm mean penetration (+8.7 %). Howe's D is the "
+                   "waist's depth below the tip and tail contacts, not a mean depth: on this "
+                   "snow the whole edge sinks 1-2.6 mm, which bends nothing. The exact statics "
+                   "at the same load miss this reading too (10.33 vs 9.81 m at 377 N, +5.3 %). "
+                   "The fair reading is test_hard_snow_track_follows_the_howe_radius_of_its_"
+                   "cutting_edge (docs/theory/skier.md, 'Howe on hard snow')")
 def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
     ds, theta, m = hard_snow_turn
     r_h = float(howe_radius(ds.attrs["sidecut_radius_m"], theta, m["mean_penetration_m"],

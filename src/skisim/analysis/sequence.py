@@ -12,8 +12,9 @@ nothing here knows about MuJoCo. Definitions (``docs/theory/skier.md``, section 
 - bending radius of a ski: the contact length divided by the sum of the bending hinges'
   deflections from the unloaded shape between the contact points (the load-induced bending;
   the xt165 preset's camber adds about 0.7 deg the other way, the tail and shovel rise kinks
-  sit at the end joints and are excluded); the loaded ski is the one with the larger normal
-  force in the window; torsion twist: the sum of the torsion hinge angles between the contact
+  sit at the end joints and are excluded); the loaded ski is the one with the larger load
+  normal to its base in the window, N cos(theta) + |S| sin(theta) from the snow-normal force N
+  and the side force S; torsion twist: the sum of the torsion hinge angles between the contact
   points; radius of the bent edge projected on the snow:
   1 / r_e = cos(theta) / r_s + sin(theta) / R_b (Howe's edge geometry, theory doc);
 - lateral balance (seed 002 eq 7) F_L = m v^2 / r - m g sin(alpha) cos(beta), with r and v
@@ -233,8 +234,15 @@ def turn_metrics(ds, turn: dict, window_deg=WINDOW_DEG) -> dict:
     }
     if not mask.any():
         return out
-    normal = ds["normal_total"].values[sl]
-    loaded = int(np.argmax(normal[mask].mean(axis=0)))
+    # the loaded ski carries the larger load normal to its base, N cos(theta) + |S| sin(theta)
+    # (snow-normal force N, in-plane side force S): on hard snow the outer ski takes the side
+    # force and the inner one more of the snow-normal force
+    edge_angle = np.abs(ds["edge_angle"].values[sl])
+    key = "_mean" if "normal_mean" in ds else "_total"
+    normal = ds["normal" + key].values[sl]
+    side = np.abs(ds["lateral" + key].values[sl])
+    base_load = normal * np.cos(edge_angle) + side * np.sin(edge_angle)
+    loaded = int(np.argmax(base_load[mask].mean(axis=0)))
     unloaded = 1 - loaded
     tail, shovel = float(a["tail_contact_xi_m"]), float(a["shovel_contact_xi_m"])
     jx = ds["joint_xi"].values
