@@ -1,8 +1,9 @@
 """Speed of the dynamics: wall seconds per simulated second of the two-ski sledge, the split
-between MuJoCo and the snow kernel, the numpy reference kernel, and (with --study) the wall time
-of the 18-case seed-001 Table 1 study.
+between MuJoCo and the snow kernel, the numpy reference kernel, the 13 s skier run of seed 002
+(bench_skier.py), and (with --study) the wall time of the 18-case seed-001 Table 1 study and of
+the 42-case seed-002 study.
 
-    /work/venv/bin/python benchmarks/bench_dynamics.py [--study] [--workers 2]
+    /work/venv/bin/python benchmarks/bench_dynamics.py [--study] [--workers 2] [--no-skier]
 
 Prints figures only; nothing is asserted. Timings are the best of several repeats (the machine
 is shared).
@@ -30,6 +31,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--study", action="store_true", help="also time the 18-case study")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--no-skier", action="store_true", help="skip the 13 s skier run")
     args = parser.parse_args()
 
     import mujoco
@@ -95,17 +97,23 @@ def main():
           f"({sim / wall:.1f}x real time); turn radius {r_fast:.3f} m vs {r_ref:.3f} m at the "
           "default dt")
 
+    if not args.no_skier:
+        import bench_skier
+
+        bench_skier.main(13.0, repeats=3)
+
     if args.study:
         import subprocess
         import sys
 
-        with tempfile.TemporaryDirectory() as out:
-            t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "skisim.cli", "study", "seed001-table1",
-                            "--out", out, "--workers", str(args.workers), "--no-progress"],
-                           check=True, stdout=subprocess.DEVNULL)
-            print(f"seed001-table1 study (18 cases, {args.workers} workers): "
-                  f"{time.perf_counter() - t0:.1f} s wall")
+        for name, cases in (("seed001-table1", 18), ("seed002-table1", 42)):
+            with tempfile.TemporaryDirectory() as out:
+                t0 = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "skisim.cli", "study", name, "--out", out,
+                                "--workers", str(args.workers), "--no-progress"],
+                               check=True, stdout=subprocess.DEVNULL)
+                print(f"{name} study ({cases} cases, {args.workers} workers): "
+                      f"{time.perf_counter() - t0:.1f} s wall")
 
 
 if __name__ == "__main__":

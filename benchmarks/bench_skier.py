@@ -18,16 +18,21 @@ from skisim.specs import Slope, Snow
 from skisim.specs.skier import SequenceScenario
 
 
-def main(duration=13.0):
+def main(duration=13.0, repeats=3):
     ski = ski_preset("xt165")
     snow = Snow(hardness=1e7, shear_strength=3.0e4, mu0=0.08, mu1=0.004)
     simulate_sequence(ski, snow, scenario=SequenceScenario(duration=0.05))   # compile
-    ds = simulate_sequence(ski, snow, scenario=SequenceScenario(duration=duration))
+    runs = [simulate_sequence(ski, snow, scenario=SequenceScenario(duration=duration))
+            for _ in range(repeats)]
+    ds = runs[0]
     s = sequence_summary(ds)
-    run = ds.attrs["run_wall_time_s"]
-    print(f"13 s skier run: status {s['status']}, {s['turn_count']} turns")
-    print(f"  settle {ds.attrs['settle_wall_time_s']:.2f} s wall, run {run:.2f} s wall for "
-          f"{s['simulated_s']:.2f} s simulated: {s['simulated_s'] / run:.2f}x real time")
+    walls = sorted(r.attrs["run_wall_time_s"] for r in runs)
+    simulated = s["simulated_s"]
+    print(f"{duration:g} s skier run: status {s['status']}, {s['turn_count']} turns")
+    print(f"  settle {ds.attrs['settle_wall_time_s']:.2f} s wall; run "
+          f"{', '.join(f'{w:.2f}' for w in walls)} s wall in {repeats} repeats for "
+          f"{simulated:.2f} s simulated: "
+          f"{', '.join(f'{simulated / w:.2f}' for w in walls)}x real time")
     ph = prepare_skier(ski, snow, Slope(math.radians(15.0)))
     launch_skier(ph, 6.0)
     n = 2000

@@ -216,16 +216,20 @@ class SkiPhysics:
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         if self._kernel is not None and self.snow is not None:
             args = self.kernel_args()
-            loop = compiled_sledge_loop() if self._stepped and n > 1 else None
+            if not self._stepped and n > 0:      # the first step through the bindings
+                step1(m, d)
+                _contact_and_project(self._kernel, self._project, *args)
+                step2(m, d)
+                self._stepped = True
+                n -= 1
+            loop = compiled_sledge_loop() if n > 1 else None
             if loop is not None:
                 loop(n, engine.model_pointer(m), engine.data_pointer(d), *args)
                 return
-            k, project = self._kernel, self._project
             for _ in range(n):
                 step1(m, d)
-                _contact_and_project(k, project, *args)
+                _contact_and_project(self._kernel, self._project, *args)
                 step2(m, d)
-            self._stepped = True
         else:
             for _ in range(n):
                 step1(m, d)

@@ -424,6 +424,10 @@ class SkierPhysics(SkiPhysics):
         bodyroot, sub_int, sub_float, ski_start, params = args
         out, scratch = self.out, self.scratch
         t = d.time
+        if not self._stepped and n > 1:         # the first step through the bindings
+            self.step(1)
+            n -= 1
+            t = d.time
         loop = get_step_loop() if self._stepped and n > 1 else None
         if loop is not None:
             loop(n, engine.model_pointer(m), engine.data_pointer(d), t, dt, lead, qpos, qvel,
