@@ -51,3 +51,14 @@ def test_divergence_on_a_non_finite_state(sledge_physics):
             ph.check_divergence()
     finally:
         ph.data.qpos[:] = saved
+
+
+@pytest.mark.parametrize("duration, dt, interval", [(13.0, 3e-4, 0.01), (7.5, 2e-4, 0.01),
+                                                    (1.0, 1e-4, 0.0333)])
+def test_record_chunks_end_the_run_at_its_duration(duration, dt, interval):
+    from skisim.dynamics.simulate import record_chunks
+
+    chunks = record_chunks(duration, dt, interval)
+    # one step before the first record, then the chunks: the run ends at the duration
+    assert (1 + sum(chunks)) * dt == pytest.approx(duration, abs=dt / 2)
+    assert max(chunks) == max(1, round(interval / dt))

@@ -8,10 +8,12 @@ import pytest
 from skisim.analysis.sequence import segment_turns, sequence_summary, turn_metrics, turn_radius_fit
 from skisim.analysis.turn import howe_radius
 from skisim.data import ski_preset
-from skisim.dynamics.skier import simulate_sequence
+from skisim.dynamics.skier import default_skier_solver, simulate_sequence
 from skisim.specs import Snow
 from skisim.specs.dynamics import ContactSettings
 from skisim.specs.skier import EdgeProgram, SequenceScenario, Skier
+
+HARD_SNOW_SOLVER = default_skier_solver(timestep=2.0e-4)
 
 
 @pytest.fixture(scope="module")
@@ -32,8 +34,11 @@ def hard_snow_turn(ski):
     snow = Snow(hardness=1e8, shear_strength=1e6, mu0=0.08, mu1=0.004)
     theta = math.radians(35.0)
     program = EdgeProgram(outer=theta, inner=theta)
+    # dt = 2e-4 s, not the default 3e-4: on this 10x harder, 33x stronger snow the explicit
+    # shear ramp needs the smaller step (track radius 10.83 / 10.76 / 10.69 / 10.52 m at dt =
+    # 1e-4 / 1.5e-4 / 2e-4 / 3e-4 s, docs/theory/skier.md)
     ds = simulate_sequence(ski, snow, program=program, scenario=SequenceScenario(duration=2.3),
-                           contact=ContactSettings(unloading="none"))
+                           contact=ContactSettings(unloading="none"), solver=HARD_SNOW_SOLVER)
     assert ds.attrs["status"] == "completed"
     turn, m = _first_turn(ds)
     assert m["beta_range_deg"][1] > 119           # the 60-120 deg window was reached
@@ -178,7 +183,7 @@ def test_groove_shear_on_hard_snow_carves_the_howe_radius(ski):
     ds = simulate_sequence(ski, snow, skier=Skier(groove_shear=True),
                            program=EdgeProgram(outer=outer, inner=inner),
                            scenario=SequenceScenario(duration=2.3),
-                           contact=ContactSettings(unloading="none"))
+                           contact=ContactSettings(unloading="none"), solver=HARD_SNOW_SOLVER)
     assert ds.attrs["status"] == "completed"
     turn, m = _first_turn(ds)
     sl = slice(turn["start"], turn["stop"])

@@ -151,6 +151,18 @@ class _Recorder:
                 "local_edge": np.arcsin(np.clip(col(kn.O_EDGE_SINE), -1.0, 1.0))}
 
 
+def record_chunks(duration: float, dt: float, record_interval: float) -> list[int]:
+    """Steps between records after the first step of a run: chunks of
+    round(record_interval / dt) steps, the last one shorter, so that the run ends at
+    ``duration`` (to one step) whatever the ratio of the record interval to dt."""
+    per_record = max(1, int(round(record_interval / dt)))
+    remaining = max(0, int(round(duration / dt)) - 1)
+    chunks = [per_record] * (remaining // per_record)
+    if remaining % per_record:
+        chunks.append(remaining % per_record)
+    return chunks
+
+
 def advance(ph, steps: int, check_interval: int) -> None:
     """Advance the physics ``steps`` time steps, checking for divergence every
     ``check_interval`` steps (and at the end)."""
@@ -219,9 +231,8 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
     settle_wall = _time.perf_counter() - wall0
     launch(ph, scenario.v0)
     dt = ph.model.opt.timestep
-    per_record = max(1, int(round(solver.record_interval / dt)))
-    n_records = int(math.ceil(scenario.duration / (per_record * dt) - 1e-9))
-    rec = _Recorder(ph, n_records + 1)
+    chunks = record_chunks(scenario.duration, dt, solver.record_interval)
+    rec = _Recorder(ph, len(chunks) + 1)
     ph.step(1)            # one step so the kernel outputs describe the launch state
     rec.record()
     status, message = STATUS_COMPLETED, ""
@@ -229,8 +240,8 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
     update = _progress_bar(progress, scenario.duration)
     run0 = _time.perf_counter()
     try:
-        for _ in range(n_records):
-            advance(ph, per_record, solver.check_interval)
+        for steps in chunks:
+            advance(ph, steps, solver.check_interval)
             rec.record()
             if update:
                 update(ph.time, scenario.duration)

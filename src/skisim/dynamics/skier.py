@@ -50,7 +50,7 @@ from . import engine
 from . import kernel as kn
 from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
 from .physics import DivergenceError, SkiPhysics
-from .simulate import advance, settle_at_rest
+from .simulate import advance, record_chunks, settle_at_rest
 
 __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
            "run_skier_case", "default_skier_solver", "mounting_xi", "STATUS_COMPLETED"]
@@ -63,8 +63,12 @@ AIRBORNE_TIME = 0.3                 # s: both skis off the snow longer than this
 
 
 def default_skier_solver(**changes) -> DynamicsSolver:
-    """Solver settings of the skier: seed 002's 18 + 1 segments, dt = 2e-4 s."""
-    base = dict(segments=19, segment_layout="shovel", timestep=2.0e-4, record_interval=0.01,
+    """Solver settings of the skier: seed 002's 18 + 1 segments, dt = 3e-4 s.
+
+    dt = 3e-4 s keeps seed 002's runs within 0.5 % of dt = 1e-4 s (the 13 s reference run's five
+    radii; Table 1's 42 cases within 0.6 % of 2e-4 s); much harder or stronger snow needs a
+    smaller step (the explicit shear ramp, ``docs/theory/skier.md``, "Time step")."""
+    base = dict(segments=19, segment_layout="shovel", timestep=3.0e-4, record_interval=0.01,
                 settle_joint_damping_factor=1.0)
     base.update(changes)
     return DynamicsSolver(**base)
@@ -705,9 +709,8 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
     settle_wall = _time.perf_counter() - wall0
     launch_skier(ph, scenario.v0, scenario.start_yaw_rate)
     dt = ph.model.opt.timestep
-    per_record = max(1, int(round(solver.record_interval / dt)))
-    n_records = int(math.ceil(scenario.duration / (per_record * dt) - 1e-9))
-    rec = _Recorder(ph, n_records + 1)
+    chunks = record_chunks(scenario.duration, dt, solver.record_interval)
+    rec = _Recorder(ph, len(chunks) + 1)
     ph.step(1)
     rec.record()
     status, message = STATUS_COMPLETED, ""
@@ -715,8 +718,8 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
     run0 = _time.perf_counter()
     airborne = 0
     try:
-        for _ in range(n_records):
-            advance(ph, per_record, solver.check_interval)
+        for steps in chunks:
+            advance(ph, steps, solver.check_interval)
             rec.record()
             if update:
                 update(ph.time, scenario.duration)

@@ -1,0 +1,25 @@
+"""Time-step convergence of the skier's first turn on seed 002's snow (the default dt = 3e-4 s)."""
+
+import math
+
+from skisim.analysis.sequence import segment_turns, turn_metrics
+from skisim.data import ski_preset
+from skisim.dynamics.skier import default_skier_solver, simulate_sequence
+from skisim.specs import Snow
+from skisim.specs.skier import SequenceScenario
+
+
+def test_first_turn_radius_is_converged_at_the_default_time_step():
+    ski = ski_preset("xt165")
+    snow = Snow(hardness=1e7, shear_strength=0.030e6, mu0=0.08, mu1=0.004)
+    default = default_skier_solver().timestep
+    radii = []
+    for dt in (default, default / 2):
+        ds = simulate_sequence(ski, snow, scenario=SequenceScenario(duration=2.3),
+                               solver=default_skier_solver(timestep=dt))
+        assert ds.attrs["status"] == "completed"
+        turn = segment_turns(ds["vx"].values, ds["vy"].values, +1)[0]
+        radii.append(turn_metrics(ds, turn)["mean_radius_m"])
+    # the first turn within 0.5 % of the half step (13 s reference run: turns 1-5 within 0.5 %
+    # of dt = 1e-4 s, Table 1's 42 cases within 0.6 % of 2e-4 s; docs/theory/skier.md)
+    assert math.isclose(radii[0], radii[1], rel_tol=5e-3), radii
