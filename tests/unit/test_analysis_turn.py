@@ -53,3 +53,22 @@ def test_slip_angle_and_lift_off():
     assert slip_angle(0.1, math.cos(0.3), math.sin(0.3)) == pytest.approx(0.2)
     flags = lift_off(np.array([[100.0, 900.0], [5.0, 995.0]]))
     np.testing.assert_array_equal(flags, [[False, False], [True, False]])
+
+
+@pytest.mark.parametrize("theta_deg", [20.0, 35.0, 55.0])
+def test_depth_profile_howe_radius_reproduces_howes_formula(theta_deg):
+    from skisim.analysis.turn import howe_radius, howe_radius_of_depth_profile
+
+    theta = math.radians(theta_deg)
+    r_s, s, D = 12.5, 0.02, 0.004
+    c = math.sqrt(8 * r_s * s)                 # chord of the sidecut arc with sagitta s
+    xi = np.linspace(0.1, 0.1 + c, 41)
+    waist = 0.1 + c / 2
+    # the waist D deeper than the ends (Howe's D), on top of a uniform sinking of 3 mm
+    depth = 0.003 + D * (1 - (2 * (xi - waist) / c) ** 2)
+    expected = float(howe_radius(r_s, theta, D, s))
+    assert howe_radius_of_depth_profile(xi, depth, theta, r_s) == pytest.approx(expected,
+                                                                                 rel=1e-10)
+    # a uniform sinking bends nothing: r_s cos(theta) whatever the depth
+    flat = howe_radius_of_depth_profile(xi, np.full_like(xi, 0.005), theta, r_s)
+    assert flat == pytest.approx(r_s * math.cos(theta), rel=1e-10)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from skisim.analysis.sequence import segment_turns, sequence_summary, turn_metrics, turn_radius_fit
-from skisim.analysis.turn import howe_radius
+from skisim.analysis.turn import howe_radius, howe_radius_of_depth_profile
 from skisim.data import ski_preset
 from skisim.dynamics.skier import default_skier_solver, simulate_sequence
 from skisim.specs import Snow
@@ -74,33 +74,6 @@ def test_steady_turn_on_hard_strong_snow_carves_the_howe_radius(hard_snow_turn):
     assert m["mean_radius_m"] == pytest.approx(r_h, rel=0.05)
 
 
-def _howe_radius_of_depth_profile(xi, depth, theta, sidecut_radius):
-    """Howe's carving radius of an edge segment from its own depth profile. [m]
-
-    Parameters
-    ----------
-    xi : array
-        Stations of the sub-segments, in contact (depth > 0). [m]
-    depth : array
-        Edge penetration normal to the snow surface at ``xi``. [m]
-    theta : float
-        Edge angle. [rad]
-    sidecut_radius : float
-        Sidecut radius r_s. [m]
-
-    Notes
-    -----
-    An edge with sidecut curvature 1/r_s in the base plane and bending curvature 1/R_b normal
-    to it, tilted by theta, has the curvature cos(theta)/r_s + sin(theta)/R_b in the snow plane
-    and sin(theta)/r_s - cos(theta)/R_b = e'' in its depth e(xi) below the snow surface.
-    Eliminating R_b: 1/r = 1/(r_s cos theta) - tan(theta) e''. With a parabolic depth whose
-    waist lies D below the ends of the chord c (e'' = -8 D / c^2, c^2 = 8 r_s s) this is Howe's
-    r = r_s cos(theta) / (1 + D sin(theta) / s); e'' is here the parabola fitted to e(xi).
-    """
-    curvature = 2.0 * np.polyfit(xi, depth, 2)[0]
-    return 1.0 / (1.0 / (sidecut_radius * math.cos(theta)) - math.tan(theta) * curvature)
-
-
 def test_hard_snow_track_follows_the_howe_radius_of_its_cutting_edge(hard_snow_turn):
     """Issue 4 sec 4, read with Howe's D (the depth profile), per ski: the ski that takes the
     snow's side force runs on the Howe radius of its own forebody (binding to shovel contact).
@@ -126,7 +99,7 @@ def test_hard_snow_track_follows_the_howe_radius_of_its_cutting_edge(hard_snow_t
     depth = ds["penetration"].values[sl][window][:, cutting].astype(float).mean(axis=0)
     forebody = (xi >= middle) & (xi <= ds.attrs["shovel_contact_xi_m"]) & (depth > 0)
     edge = float(np.abs(ds["edge_angle"].values[sl][window][:, cutting]).mean())
-    r_howe = _howe_radius_of_depth_profile(xi[forebody], depth[forebody], edge,
+    r_howe = howe_radius_of_depth_profile(xi[forebody], depth[forebody], edge,
                                            ds.attrs["sidecut_radius_m"])
     track = turn_radius_fit(ds["track_x"].values[sl, cutting],
                             ds["track_y"].values[sl, cutting], turn["beta"])
@@ -140,7 +113,7 @@ def test_hard_snow_track_follows_the_howe_radius_of_its_cutting_edge(hard_snow_t
     # 2.8-7.2 % in the variants above, the least on the EI x 0.5 ski)
     whole = (xi >= ds.attrs["tail_contact_xi_m"]) & (xi <= ds.attrs["shovel_contact_xi_m"])
     whole &= depth > 0
-    r_whole = _howe_radius_of_depth_profile(xi[whole], depth[whole], edge,
+    r_whole = howe_radius_of_depth_profile(xi[whole], depth[whole], edge,
                                             ds.attrs["sidecut_radius_m"])
     assert track["radius"] > 1.03 * r_whole
 

@@ -3,6 +3,7 @@
 from .turn import (
     fit_circle,
     howe_radius,
+    howe_radius_of_depth_profile,
     lift_off,
     quarter_circle_radius,
     quarter_circle_window,
@@ -13,6 +14,6 @@ from .turn import (
     turned_angle,
 )
 
-__all__ = ["fit_circle", "howe_radius", "lift_off", "quarter_circle_radius",
-           "quarter_circle_window", "slip_angle", "track_direction", "turn_segments",
-           "turn_summary", "turned_angle"]
+__all__ = ["fit_circle", "howe_radius", "howe_radius_of_depth_profile", "lift_off",
+           "quarter_circle_radius", "quarter_circle_window", "slip_angle", "track_direction",
+           "turn_segments", "turn_summary", "turned_angle"]

@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from .turn import fit_circle
+from .turn import fit_circle, howe_radius_of_depth_profile
 
 __all__ = ["heading_angle", "traverse_angle", "segment_turns", "turn_radius_fit",
            "bending_radius", "bent_edge_radius", "lateral_force_demand", "turn_metrics",
@@ -291,6 +291,12 @@ def turn_metrics(ds, turn: dict, window_deg=WINDOW_DEG) -> dict:
     loaded_pen = pen[:, loaded][:, inside_xi]
     out["mean_penetration_m"] = _window_mean(loaded_pen.mean(axis=1), mask)
     out["max_penetration_m"] = float(loaded_pen[mask].max())
+    # Howe's radius read with the depth profile (the waist's depth below the ends) of the
+    # loaded ski, window mean, over the contact length
+    profile = loaded_pen[mask].mean(axis=0)
+    wet = profile > 0
+    out["howe_radius_profile_m"] = howe_radius_of_depth_profile(
+        ds["xi"].values[inside_xi][wet], profile[wet], float(edge[mask, loaded].mean()), rs)
     # driving constraints and steering
     roll = ds["roll_torque"].values[sl]
     shank = ds["shank_torque"].values[sl]

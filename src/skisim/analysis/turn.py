@@ -92,6 +92,46 @@ def howe_radius(sidecut_radius, edge_angle, penetration=0.0, sidecut_depth=None)
     return sidecut_radius * np.cos(theta) / corr
 
 
+def howe_radius_of_depth_profile(xi, depth, edge_angle, sidecut_radius):
+    """Carving radius of an edge from its own depth profile along the ski (Howe's D read as
+    the waist's depth below the ends). [m]
+
+    Parameters
+    ----------
+    xi : array
+        Stations along the ski of the edge points used (in the snow). [m]
+    depth : array
+        Edge penetration normal to the snow surface at ``xi``. [m]
+    edge_angle : float
+        Edge angle theta. [rad]
+    sidecut_radius : float
+        Sidecut radius r_s. [m]
+
+    Returns
+    -------
+    float
+        r with 1/r = 1/(r_s cos theta) - tan(theta) e'', e'' the curvature of the parabola
+        least-squares fitted to depth(xi). [m]
+
+    Notes
+    -----
+    An edge with sidecut curvature 1/r_s in the base plane and bending curvature 1/R_b normal
+    to it, tilted by theta, has curvature cos(theta)/r_s + sin(theta)/R_b in the snow plane and
+    sin(theta)/r_s - cos(theta)/R_b = e'' in its depth below the snow surface; eliminating R_b
+    gives the formula above. A parabolic depth whose waist lies D below the ends of the chord c
+    (e'' = -8 D / c^2 with c^2 = 8 r_s s) turns it into Howe's r_s cos(theta) / (1 + D sin(theta)
+    / s); a uniform sinking (e'' = 0) bends nothing and gives r_s cos(theta) whatever its depth
+    (``docs/theory/skier.md``, "Howe on hard snow").
+    """
+    xi = np.asarray(xi, dtype=float)
+    depth = np.asarray(depth, dtype=float)
+    if xi.size < 3:
+        return math.nan
+    curvature = 2.0 * np.polyfit(xi, depth, 2)[0]
+    return float(1.0 / (1.0 / (sidecut_radius * math.cos(edge_angle))
+                        - math.tan(edge_angle) * curvature))
+
+
 def track_direction(vx, vy):
     """Direction of travel in the snow plane from the fall line, unwrapped. [rad]"""
     return np.unwrap(np.arctan2(np.asarray(vy), np.asarray(vx)))
@@ -195,7 +235,9 @@ def turn_summary(ds) -> dict:
     ``quarter_circle_completed``, ``howe_radius_m`` (r_H0 = r_s cos theta),
     ``howe_radius_4mm_m`` (r_H4), ``mean_penetration_m`` (time mean over the fitted window of
     the mean edge penetration between the contact points of both skis),
-    ``howe_radius_penetration_m`` (Howe radius for that penetration), ``max_penetration_m``,
+    ``howe_radius_penetration_m`` (Howe radius for that penetration), ``howe_radius_profile_m``
+    (:func:`howe_radius_of_depth_profile` of the window- and ski-mean depth profile between the
+    contact points), ``max_penetration_m``,
     ``final_speed_m_s``, ``simulated_s``, ``wall_time_s``, ``wall_per_simulated``, ``status``,
     ``shear_limited_fraction`` (share of loaded edge at the shear limit, window mean),
     ``mean_slip_angle_deg``, ``inner_ski_lifted`` and ``inner_lift_off_fraction``,
@@ -232,6 +274,9 @@ def turn_summary(ds) -> dict:
     moving = np.hypot(vx, vy) > 0.1
     sel = mask & moving
     r_pen = float(howe_radius(rs, theta, mean_pen, s))
+    profile = pen[mask][:, :, inside].mean(axis=(0, 1))
+    wet = profile > 0
+    r_profile = howe_radius_of_depth_profile(xi[inside][wet], profile[wet], theta, rs)
     out = {
         "turn_radius_m": fit["radius"],
         "turn_fit_rms_m": fit["rms"],
@@ -245,6 +290,7 @@ def turn_summary(ds) -> dict:
         "howe_radius_m": float(howe_radius(rs, theta)),
         "howe_radius_4mm_m": float(howe_radius(rs, theta, 0.004, s)),
         "howe_radius_penetration_m": r_pen,
+        "howe_radius_profile_m": r_profile,
         "mean_penetration_m": mean_pen,
         "max_penetration_m": float(pen.max()),
         "final_speed_m_s": float(ds["speed"].values[-1]),
