@@ -67,10 +67,12 @@ def _random_state(rng, nbody, depth_scale=0.01):
 @pytest.mark.parametrize("rule", [laws.UNLOADING_NONE, laws.UNLOADING_SEED002,
                                   laws.UNLOADING_SEED001])
 @pytest.mark.parametrize("smooth", [0.0, 1.0])
-def test_numba_matches_numpy_reference_on_random_states(rule, smooth):
+@pytest.mark.parametrize("shear_unload", [0.0, 1.0])
+def test_numba_matches_numpy_reference_on_random_states(rule, smooth, shear_unload):
     rng = np.random.default_rng(1234 + rule + int(10 * smooth))
     sub_int, sub_float, start, nbody = _layout()
     params = _params(rule, smooth, damping=5.0, drag_body=3)
+    params[kn.P_SHEAR_UNLOAD] = shear_unload
     for _ in range(20):
         state = _random_state(rng, nbody)
         ref_xfrc, ref_out = kn.contact_forces_reference(*state, sub_int, sub_float, start, params)
@@ -184,3 +186,24 @@ def test_shear_resists_only_motion_into_the_snow():
     cvel[:, 4] = +0.5      # sliding to the left: nothing resists (right edge out of the snow)
     _, out = kn.contact_forces_reference(*state, *layout, params)
     assert np.all(out[:, kn.O_LATERAL] == 0.0)
+
+
+def test_shear_follows_the_unloading_factor_only_when_asked():
+    # a deep front and a shallower rear: the rear is unloaded (factor 0 below f1 = 0.8)
+    rng = np.random.default_rng(7)
+    sub_int, sub_float, start, nbody = _layout(n_ski=1)
+    params = _params(laws.UNLOADING_SEED002, 1.0)
+    lateral = {}
+    for flag in (0.0, 1.0):
+        params[kn.P_SHEAR_UNLOAD] = flag
+        _, out = kn.contact_forces_reference(*_random_state(rng, nbody), sub_int, sub_float,
+                                             start, params)
+        rng = np.random.default_rng(7)
+        lateral[flag] = out
+    unloaded = (lateral[0.0][:, kn.O_UNLOAD] == 0.0) & (lateral[0.0][:, kn.O_DEPTH] > 0)
+    assert unloaded.any()
+    assert np.any(lateral[0.0][unloaded, kn.O_LATERAL] != 0.0)      # seed 002 as written
+    assert np.all(lateral[1.0][unloaded, kn.O_LATERAL] == 0.0)      # follows the groove
+    loaded = lateral[0.0][:, kn.O_UNLOAD] == 1.0
+    np.testing.assert_array_equal(lateral[1.0][loaded, kn.O_LATERAL],
+                                  lateral[0.0][loaded, kn.O_LATERAL])

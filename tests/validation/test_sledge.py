@@ -66,3 +66,21 @@ def test_very_hard_strong_snow_carves_the_howe_radius(ski):
     # issue 3 sec 5: within 5 % of Howe for the model's own penetration (measured 0.4 %)
     assert abs(s["turn_radius_m"] / s["howe_radius_penetration_m"] - 1) < 0.05
     assert s["turned_deg"] > 30
+
+
+def test_hard_snow_with_the_unloading_rule_carves_once_the_shear_follows_it(ski):
+    # the mechanism behind the loading-everywhere choice above (docs/theory/sledge.md, "Hard
+    # snow with the seed-002 unloading rule"): with seed 002's rule the unloaded edge behind
+    # the deepest point keeps its side force and the sledge under-turns (measured 18.0 m vs
+    # Howe 9.68 m); scaling the shear by the unloading factor too, it carves (9.857 vs 9.627 m)
+    snow = Snow(hardness=1e8, shear_strength=1e6, mu0=0.07, mu1=0.0)
+    scenario = TurnScenario(edge_angle=math.radians(35), v0=1.0, duration=3.0)
+    ratios = {}
+    for follows in (False, True):
+        ds = simulate_turn(scenario, ski, snow, Slope(math.radians(15)), Sledge(),
+                           contact=ContactSettings(shear_follows_unloading=follows))
+        s = turn_summary(ds)
+        assert s["status"] == "completed"
+        ratios[follows] = s["turn_radius_m"] / s["howe_radius_penetration_m"]
+    assert abs(ratios[True] - 1) < 0.05          # issue 3 sec 5's 5 % (measured +2.4 %)
+    assert ratios[False] > 1.5                   # the seed's law as written (measured 1.86)

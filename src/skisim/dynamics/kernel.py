@@ -31,8 +31,8 @@ from ..snow import laws
 
 # ------------------------------------------------------------------ parameter vector indices
 P_HARDNESS, P_SHEAR, P_MU0, P_MU1, P_F1, P_F2, P_RULE, P_V_SHEAR, P_V_FRICTION, \
-    P_DAMPING, P_SMOOTH, P_DRAG_BODY, P_DRAG_AREA, P_AIR_DENSITY = range(14)
-N_PARAMS = 14
+    P_DAMPING, P_SMOOTH, P_DRAG_BODY, P_DRAG_AREA, P_AIR_DENSITY, P_SHEAR_UNLOAD = range(15)
+N_PARAMS = 15
 
 # ------------------------------------------------------------------ output column indices
 O_DEPTH, O_NORMAL, O_LATERAL, O_SHEAR_USE, O_UNLOAD, O_LAT_VEL, O_FRICTION, O_EDGE_SINE = range(8)
@@ -142,6 +142,9 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
     ramp_left = laws.shear_ramp(-v_lat, params[P_V_SHEAR])
     cap_right = laws.shear_force_magnitude(np.maximum(depth_left, 0.0), L, params[P_SHEAR])
     cap_left = laws.shear_force_magnitude(np.maximum(depth_right, 0.0), L, params[P_SHEAR])
+    if params[P_SHEAR_UNLOAD] > 0.5:          # the shear follows the unloading factor too
+        cap_right = cap_right * factor
+        cap_left = cap_left * factor
     F_lat = -cap_right * ramp_right + cap_left * ramp_left     # along n_right
     use = np.where(v_lat > 0, np.where(cap_right > 0, ramp_right, 0.0),
                    np.where(cap_left > 0, ramp_left, 0.0))
@@ -193,6 +196,7 @@ def _make_numba_kernel():
         v_fric2 = params[P_V_FRICTION] ** 2
         c_damp = params[P_DAMPING]
         smooth = params[P_SMOOTH] > 0.5
+        shear_unload = params[P_SHEAR_UNLOAD] > 0.5
         K = sub_int.shape[0]
         # zero the rows this kernel owns
         last = -1
@@ -345,6 +349,9 @@ def _make_numba_kernel():
                 ramp_l = min(1.0, max(0.0, -v_lat * inv_v_shear))
                 cap_r = pstar * max(dL, 0.0) * L
                 cap_l = pstar * max(dR, 0.0) * L
+                if shear_unload:
+                    cap_r *= factor
+                    cap_l *= factor
                 F_lat = -cap_r * ramp_r + cap_l * ramp_l
                 use = 0.0
                 if v_lat > 0 and cap_r > 0:

@@ -170,6 +170,7 @@ class SkiPhysics:
         p[kn.P_V_FRICTION] = c.friction_regularisation_velocity
         p[kn.P_DAMPING] = c.normal_damping if normal_damping is None else normal_damping
         p[kn.P_SMOOTH] = 1.0 if c.running_surface == "smooth" else 0.0
+        p[kn.P_SHEAR_UNLOAD] = 1.0 if c.shear_follows_unloading else 0.0
         if drag_area is not None:
             p[kn.P_DRAG_AREA] = drag_area
             p[kn.P_DRAG_BODY] = self.frame_id if (drag_area > 0 and self.frame_id >= 0) else -1

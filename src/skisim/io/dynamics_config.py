@@ -99,6 +99,7 @@ class ContactSection(ConfigSection):
     sub_segments: int | None = None
     running_surface: Literal["smooth", "flat"] | None = None
     unloading: Literal["seed002", "seed001", "none"] | None = None
+    shear_follows_unloading: bool | None = None
     shear_regularisation_velocity: Quantity("speed", positive=True) = None
     friction_regularisation_velocity: Quantity("speed", positive=True) = None
     normal_damping: Quantity("slowness", nonnegative=True) = None

@@ -138,6 +138,12 @@ class ContactSettings:
     unloading : str
         "seed002" (scaling f with f1, f2 of the snow), "seed001" (no force behind a deeper
         front) or "none" (always loading).
+    shear_follows_unloading : bool
+        False (default, seed 002 eq 5 as written): the shear force p* e L acts whatever the
+        unloading factor. True: it is scaled by the unloading factor f as well, i.e. a
+        sub-segment that follows the groove cut by a deeper front (seed 001: "just follows the
+        track, dug into the snow") cuts no new snow sideways either (docs/theory/sledge.md,
+        "The unloading rule on hard snow"). [-]
     shear_regularisation_velocity : float
         v_r of the shear ramp F_s = p* e L min(1, v_l / v_r). [m/s]
     friction_regularisation_velocity : float
@@ -154,6 +160,7 @@ class ContactSettings:
     sub_segments: int = 16
     running_surface: str = "smooth"
     unloading: str = "seed002"
+    shear_follows_unloading: bool = False
     shear_regularisation_velocity: float = 0.02
     friction_regularisation_velocity: float = 0.01
     normal_damping: float = 3.0
@@ -170,6 +177,9 @@ class ContactSettings:
         if self.unloading not in ("seed002", "seed001", "none"):
             raise SpecError("contact.unloading", self.unloading,
                             "must be 'seed002', 'seed001' or 'none'")
+        if not isinstance(self.shear_follows_unloading, bool):
+            raise SpecError("contact.shear_follows_unloading", self.shear_follows_unloading,
+                            "must be true or false")
         for name in ("shear_regularisation_velocity", "friction_regularisation_velocity"):
             object.__setattr__(self, name, _pos(f"contact.{name}", getattr(self, name)))
         object.__setattr__(self, "normal_damping",
