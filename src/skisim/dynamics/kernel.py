@@ -5,7 +5,9 @@ Two implementations of the same law (``docs/theory/snow_contact.md``):
 * :func:`contact_forces_reference` — plain numpy, vectorised over sub-segments, built from the
   force laws of :mod:`skisim.snow`. Readable; the reference the fast kernel is tested against.
 * :func:`contact_forces_numba` — one ``numba.njit`` call per time step, reading ``xpos``,
-  ``xmat``, ``xipos``, ``cvel``, ``subtree_com`` and writing ``xfrc_applied`` in place.
+  ``xmat``, ``xipos``, ``cvel``, ``subtree_com`` and writing the body wrenches in place. Its
+  geometry pass runs as short loops over a structure-of-arrays work array (``scratch``, the
+  ``S_*`` rows) that LLVM vectorises (5 of the 22 us per sledge step saved).
 
 Layout of the static data (built once by :mod:`skisim.dynamics.model`):
 
@@ -37,7 +39,17 @@ N_PARAMS = 15
 # ------------------------------------------------------------------ output column indices
 O_DEPTH, O_NORMAL, O_LATERAL, O_SHEAR_USE, O_UNLOAD, O_LAT_VEL, O_FRICTION, O_EDGE_SINE = range(8)
 N_OUT = 8
-N_SCRATCH = 8
+# work array ``scratch`` (N_SCRATCH, K), rows (structure of arrays, so that the geometry loops
+# vectorise): force point (3), displaced area, edge depths d_L, d_R, unnormalised edge tangent
+# (x, y), edge depth, edge sine, eta_c; the gathered segment frames; the smoothed transverse
+# axis and its derivative; the static per-sub-segment data, filled on the first call
+S_PX, S_PY, S_PZ, S_AREA, S_DL, S_DR, S_TX, S_TY, S_DEPTH, S_SINE, S_ETA = range(11)
+S_FRAME = 11            # 12 rows: e_x (3), y (3), y of the blending neighbour (3), origin (3)
+S_AXIS = 23             # 5 rows: smoothed y (3), dy/dxi (x, y)
+S_STATIC = 28           # 5 rows: s, blend weight, +-1/seg_len, half width, dw/dxi
+S_OTHER = 33            # blending neighbour's body id (the segment's own when none)
+S_READY = 34            # [S_READY, 0] = 1 once the static rows are filled
+N_SCRATCH = 35
 OUTPUT_NAMES = ("penetration", "normal_force", "lateral_force", "shear_utilisation",
                 "unloading_factor", "lateral_velocity", "friction_force", "local_edge_sine")
 
@@ -182,6 +194,125 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
 def _make_numba_kernel():
     import numba
 
+    fm = dict(cache=True, fastmath=True, boundscheck=False, error_model="numpy")
+
+    @numba.njit(**fm)
+    def _fill_statics(sub_int, sub_float, smooth, scratch):
+        for k in range(sub_int.shape[0]):
+            b = sub_int[k, 0]
+            s = sub_float[k, 0]
+            seg_len = sub_float[k, 1]
+            a = s / seg_len
+            other = -1
+            sign = 1.0
+            if smooth:
+                if a > 0 and sub_int[k, 2] >= 0:
+                    other = sub_int[k, 2]
+                elif a < 0 and sub_int[k, 1] >= 0:
+                    other = sub_int[k, 1]
+                    sign = -1.0                  # dy = (y - y_prev) / seg_len
+            scratch[S_STATIC, k] = s
+            scratch[S_STATIC + 1, k] = abs(a) if other >= 0 else 0.0
+            scratch[S_STATIC + 2, k] = sign / seg_len if other >= 0 else 0.0
+            scratch[S_STATIC + 3, k] = sub_float[k, 3]
+            scratch[S_STATIC + 4, k] = sub_float[k, 4]
+            scratch[S_OTHER, k] = other if other >= 0 else b
+        scratch[S_READY, 0] = 1.0
+
+    @numba.njit(**fm)
+    def _gather_frames(xpos, xmat, sub_int, scratch):
+        for k in range(sub_int.shape[0]):
+            b = sub_int[k, 0]
+            o = int(scratch[S_OTHER, k])
+            scratch[S_FRAME, k] = xmat[b, 0]
+            scratch[S_FRAME + 1, k] = xmat[b, 3]
+            scratch[S_FRAME + 2, k] = xmat[b, 6]
+            scratch[S_FRAME + 3, k] = xmat[b, 1]
+            scratch[S_FRAME + 4, k] = xmat[b, 4]
+            scratch[S_FRAME + 5, k] = xmat[b, 7]
+            scratch[S_FRAME + 6, k] = xmat[o, 1]
+            scratch[S_FRAME + 7, k] = xmat[o, 4]
+            scratch[S_FRAME + 8, k] = xmat[o, 7]
+            scratch[S_FRAME + 9, k] = xpos[b, 0]
+            scratch[S_FRAME + 10, k] = xpos[b, 1]
+            scratch[S_FRAME + 11, k] = xpos[b, 2]
+
+    # the loops below each write few rows: with more output streams LLVM gives up on the
+    # runtime alias checks and leaves the loop scalar (twice as slow)
+    @numba.njit(**fm)
+    def _smoothed_axis(w):
+        # y blended linearly towards the neighbour's, normalised; dy/dxi of the blend
+        for k in range(w.shape[1]):
+            yx = w[S_FRAME + 3, k]
+            yy = w[S_FRAME + 4, k]
+            yz = w[S_FRAME + 5, k]
+            ox = w[S_FRAME + 6, k] - yx
+            oy = w[S_FRAME + 7, k] - yy
+            oz = w[S_FRAME + 8, k] - yz
+            blend = w[S_STATIC + 1, k]
+            yx += blend * ox
+            yy += blend * oy
+            yz += blend * oz
+            inv = 1.0 / np.sqrt(yx * yx + yy * yy + yz * yz)
+            w[S_AXIS, k] = yx * inv
+            w[S_AXIS + 1, k] = yy * inv
+            w[S_AXIS + 2, k] = yz * inv
+            w[S_AXIS + 3, k] = ox * w[S_STATIC + 2, k] * inv
+            w[S_AXIS + 4, k] = oy * w[S_STATIC + 2, k] * inv
+
+    @numba.njit(**fm)
+    def _cross_section(w):
+        # edge depths and the displaced cross-section (laws.penetrated_cross_section)
+        for k in range(w.shape[1]):
+            hw = w[S_STATIC + 3, k]
+            yz = w[S_AXIS + 2, k]
+            cz = w[S_FRAME + 11, k] + w[S_FRAME + 2, k] * w[S_STATIC, k]
+            dL = -(cz + hw * yz)
+            dR = -(cz - hw * yz)
+            cos_t = np.sqrt(max(0.0, 1.0 - yz * yz))
+            pR = max(dR, 0.0)
+            pL = max(dL, 0.0)
+            both = hw * (pR + pL)
+            m_both = hw * hw * (pL - pR) / 3.0
+            diff = dL - dR
+            inv = 1.0 / (diff if diff != 0.0 else 1.0)
+            lw = 2.0 * hw * pL * inv          # wetted width, left edge down
+            i_l = 0.5 * pL * lw
+            m_l = i_l * (hw - lw / 3.0)
+            lr = -2.0 * hw * pR * inv         # wetted width, right edge down
+            i_r = 0.5 * pR * lr
+            m_r = i_r * (-hw + lr / 3.0)
+            wet_both = (dR >= 0.0) & (dL >= 0.0)
+            wet_l = (dL > 0.0) & (dR < 0.0)
+            wet_r = (dR > 0.0) & (dL < 0.0)
+            integral = both if wet_both else (i_l if wet_l else (i_r if wet_r else 0.0))
+            moment = m_both if wet_both else (m_l if wet_l else (m_r if wet_r else 0.0))
+            w[S_AREA, k] = cos_t * integral
+            w[S_DL, k] = dL
+            w[S_DR, k] = dR
+            w[S_ETA, k] = moment / (integral if integral > 0 else 1.0)
+
+    @numba.njit(**fm)
+    def _force_point(w):
+        # centroid of the displaced snow: c + eta_c y
+        for k in range(w.shape[1]):
+            eta = w[S_ETA, k]
+            s = w[S_STATIC, k]
+            w[S_PX, k] = w[S_FRAME + 9, k] + w[S_FRAME, k] * s + eta * w[S_AXIS, k]
+            w[S_PY, k] = w[S_FRAME + 10, k] + w[S_FRAME + 1, k] * s + eta * w[S_AXIS + 1, k]
+            w[S_PZ, k] = w[S_FRAME + 11, k] + w[S_FRAME + 2, k] * s + eta * w[S_AXIS + 2, k]
+
+    @numba.njit(**fm)
+    def _edge_tangent(w):
+        # t = e_x + (eta_c / w) dw/dxi y + eta_c dy/dxi (in-plane part); depth; edge sine
+        for k in range(w.shape[1]):
+            eta = w[S_ETA, k]
+            frac = eta / w[S_STATIC + 3, k] * w[S_STATIC + 4, k]
+            w[S_TX, k] = w[S_FRAME, k] + frac * w[S_AXIS, k] + eta * w[S_AXIS + 3, k]
+            w[S_TY, k] = w[S_FRAME + 1, k] + frac * w[S_AXIS + 1, k] + eta * w[S_AXIS + 4, k]
+            w[S_SINE, k] = -w[S_AXIS + 2, k]
+            w[S_DEPTH, k] = max(max(w[S_DL, k], w[S_DR, k]), 0.0)
+
     @numba.njit(cache=True, fastmath=True, boundscheck=False)
     def kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                ski_start, params, xfrc, out, scratch):
@@ -210,94 +341,23 @@ def _make_numba_kernel():
         if drag_body >= 0:
             for j in range(6):
                 xfrc[drag_body, j] = 0.0
-        # ---- pass 1: geometry and penetration; keep what pass 2 needs in `out` + scratch
-        for k in range(K):
-            b = sub_int[k, 0]
-            pb = sub_int[k, 1]
-            nb = sub_int[k, 2]
-            s = sub_float[k, 0]
-            seg_len = sub_float[k, 1]
-            hw = sub_float[k, 3]
-            exx = xmat[b, 0]
-            exy = xmat[b, 3]
-            exz = xmat[b, 6]
-            yx = xmat[b, 1]
-            yy = xmat[b, 4]
-            yz = xmat[b, 7]
-            dyx = 0.0
-            dyy = 0.0
-            dyz = 0.0
-            if smooth:
-                inv_len = 1.0 / seg_len
-                a = s * inv_len
-                other = -1
-                if a > 0 and nb >= 0:
-                    other = nb
-                elif a < 0 and pb >= 0:
-                    other = pb
-                    inv_len = -inv_len          # dy = (y - y_prev) / seg_len
-                if other >= 0:
-                    w = abs(a)
-                    oyx = xmat[other, 1]
-                    oyy = xmat[other, 4]
-                    oyz = xmat[other, 7]
-                    dyx = (oyx - yx) * inv_len
-                    dyy = (oyy - yy) * inv_len
-                    dyz = (oyz - yz) * inv_len
-                    yx += w * (oyx - yx)
-                    yy += w * (oyy - yy)
-                    yz += w * (oyz - yz)
-                    inv_ny = 1.0 / np.sqrt(yx * yx + yy * yy + yz * yz)
-                    yx *= inv_ny
-                    yy *= inv_ny
-                    yz *= inv_ny
-                    dyx *= inv_ny
-                    dyy *= inv_ny
-                    dyz *= inv_ny
-            cx = xpos[b, 0] + exx * s
-            cy = xpos[b, 1] + exy * s
-            cz = xpos[b, 2] + exz * s
-            dL = -(cz + hw * yz)
-            dR = -(cz - hw * yz)
-            cos_t = np.sqrt(max(0.0, 1.0 - yz * yz))
-            # displaced cross-section (laws.penetrated_cross_section)
-            pR = max(dR, 0.0)
-            pL = max(dL, 0.0)
-            integral = 0.0
-            moment = 0.0
-            if dR >= 0 and dL >= 0:
-                integral = hw * (pR + pL)
-                moment = hw * hw * (pL - pR) / 3.0
-            elif dL > 0 and dR < 0:
-                lw = 2.0 * hw * pL / (dL - dR)
-                integral = 0.5 * pL * lw
-                moment = integral * (hw - lw / 3.0)
-            elif dR > 0 and dL < 0:
-                lr = 2.0 * hw * pR / (dR - dL)
-                integral = 0.5 * pR * lr
-                moment = integral * (-hw + lr / 3.0)
-            area = cos_t * integral
-            eta = moment / integral if integral > 0 else 0.0
-            depth = max(max(dL, dR), 0.0)
-            out[k, O_DEPTH] = depth
-            out[k, O_EDGE_SINE] = -yz
-            scratch[k, 0] = cx + eta * yx
-            scratch[k, 1] = cy + eta * yy
-            scratch[k, 2] = cz + eta * yz
-            scratch[k, 3] = area
-            scratch[k, 4] = dL
-            scratch[k, 5] = dR
-            frac = eta / hw
-            dhw = sub_float[k, 4]
-            scratch[k, 6] = exx + frac * dhw * yx + eta * dyx
-            scratch[k, 7] = exy + frac * dhw * yy + eta * dyy
+        if scratch[S_READY, 0] != 1.0:
+            _fill_statics(sub_int, sub_float, smooth, scratch)
+        # ---- pass 1: geometry and penetration, in loops over arrays that LLVM vectorises
+        _gather_frames(xpos, xmat, sub_int, scratch)
+        _smoothed_axis(scratch)
+        _cross_section(scratch)
+        _force_point(scratch)
+        _edge_tangent(scratch)
         # ---- pass 2: unloading (frontal max, tail -> tip order) and forces
         for i in range(ski_start.shape[0] - 1):
             lo = ski_start[i]
             hi = ski_start[i + 1]
             frontal = 0.0
             for k in range(hi - 1, lo - 1, -1):
-                depth = out[k, O_DEPTH]
+                depth = scratch[S_DEPTH, k]
+                out[k, O_DEPTH] = depth
+                out[k, O_EDGE_SINE] = scratch[S_SINE, k]
                 if rule == 0 or depth >= frontal:
                     factor = 1.0
                 elif rule == 2:
@@ -307,8 +367,8 @@ def _make_numba_kernel():
                     factor = min(1.0, max(0.0, (ratio - f1) / (f2 - f1)))
                 if depth > frontal:
                     frontal = depth
-                dL = scratch[k, 4]
-                dR = scratch[k, 5]
+                dL = scratch[S_DL, k]
+                dR = scratch[S_DR, k]
                 if dL <= 0.0 and dR <= 0.0:        # out of the snow: no force at all
                     out[k, O_NORMAL] = 0.0
                     out[k, O_LATERAL] = 0.0
@@ -319,10 +379,10 @@ def _make_numba_kernel():
                     continue
                 b = sub_int[k, 0]
                 L = sub_float[k, 2]
-                px = scratch[k, 0]
-                py = scratch[k, 1]
-                pz = scratch[k, 2]
-                area = scratch[k, 3]
+                px = scratch[S_PX, k]
+                py = scratch[S_PY, k]
+                pz = scratch[S_PZ, k]
+                area = scratch[S_AREA, k]
                 root = body_rootid[b]
                 rx = px - subtree_com[root, 0]
                 ry = py - subtree_com[root, 1]
@@ -336,8 +396,8 @@ def _make_numba_kernel():
                 Fp = 0.0
                 if area > 0:
                     Fp = H * L * area * factor * max(0.0, 1.0 + c_damp * (-vz))
-                tx = scratch[k, 6]
-                ty = scratch[k, 7]
+                tx = scratch[S_TX, k]
+                ty = scratch[S_TY, k]
                 inv_tn = 1.0 / np.sqrt(tx * tx + ty * ty)
                 tx *= inv_tn
                 ty *= inv_tn
@@ -494,12 +554,18 @@ def contact_forces_numba(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_
 
     Writes the forces into ``xfrc`` (``MjData.xfrc_applied``, rows of the contact bodies are
     overwritten) and the diagnostics into ``out`` (K, N_OUT), both in place. ``scratch`` is a
-    (K, N_SCRATCH) work array (allocated when None; pass one to avoid the allocation).
+    work array from :func:`new_scratch` (allocated when None; pass one to avoid the
+    allocation; it caches the layout's static rows, so use one per layout).
     """
     if scratch is None:
-        scratch = np.empty((sub_int.shape[0], N_SCRATCH))
+        scratch = new_scratch(sub_int.shape[0])
     get_numba_kernel()(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                        ski_start, params, xfrc, out, scratch)
+
+
+def new_scratch(n_sub: int) -> np.ndarray:
+    """A zeroed (N_SCRATCH, K) work array for the numba kernel (see the ``S_*`` rows)."""
+    return np.zeros((N_SCRATCH, n_sub))
 
 
 def get_numba_kernel():

@@ -135,7 +135,7 @@ class SkiPhysics:
         self.wrench = np.zeros((m.nbody, 6))
         self.spatial = np.zeros((m.nbody, 6))
         self.out = np.zeros((self.sub_int.shape[0], kn.N_OUT))
-        self.scratch = np.zeros((self.sub_int.shape[0], kn.N_SCRATCH))
+        self.scratch = kn.new_scratch(self.sub_int.shape[0])
         self.params = np.zeros(kn.N_PARAMS)
         self.set_snow(snow, drag_area)
         self.kernel_name = kernel

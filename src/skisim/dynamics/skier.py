@@ -262,8 +262,8 @@ def _make_step():
                 pstar = params[P_SHEAR]
                 v_r = params[P_V_SHEAR]
                 for k in range(sub_int.shape[0]):
-                    dL = max(scratch[k, 4], 0.0)
-                    dR = max(scratch[k, 5], 0.0)
+                    dL = max(scratch[kn.S_DL, k], 0.0)
+                    dR = max(scratch[kn.S_DR, k], 0.0)
                     deep = max(dL, dR)
                     if deep <= 0.0:
                         continue
@@ -274,15 +274,15 @@ def _make_step():
                     extra = -pstar * L * ((deep - dL) * ramp_r - (deep - dR) * ramp_l)
                     if extra == 0.0:
                         continue
-                    tx = scratch[k, 6]
-                    ty = scratch[k, 7]
+                    tx = scratch[kn.S_TX, k]
+                    ty = scratch[kn.S_TY, k]
                     tn = math.sqrt(tx * tx + ty * ty)
                     fx = extra * ty / tn
                     fy = -extra * tx / tn
                     b = sub_int[k, 0]
-                    ax = scratch[k, 0] - xipos[b, 0]
-                    ay = scratch[k, 1] - xipos[b, 1]
-                    az = scratch[k, 2] - xipos[b, 2]
+                    ax = scratch[kn.S_PX, k] - xipos[b, 0]
+                    ay = scratch[kn.S_PY, k] - xipos[b, 1]
+                    az = scratch[kn.S_PZ, k] - xipos[b, 2]
                     xfrc[b, 0] += fx
                     xfrc[b, 1] += fy
                     xfrc[b, 3] += -az * fy
