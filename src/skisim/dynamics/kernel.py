@@ -35,8 +35,9 @@ from ..snow import laws
 
 # ------------------------------------------------------------------ parameter vector indices
 P_HARDNESS, P_SHEAR, P_MU0, P_MU1, P_F1, P_F2, P_RULE, P_V_SHEAR, P_V_FRICTION, \
-    P_DAMPING, P_SMOOTH, P_DRAG_BODY, P_DRAG_AREA, P_AIR_DENSITY, P_SHEAR_UNLOAD = range(15)
-N_PARAMS = 15
+    P_DAMPING, P_SMOOTH, P_DRAG_BODY, P_DRAG_AREA, P_AIR_DENSITY, P_SHEAR_UNLOAD, \
+    P_SKIP_DIAGNOSTICS = range(16)
+N_PARAMS = 16
 
 # ------------------------------------------------------------------ output column indices
 O_DEPTH, O_NORMAL, O_LATERAL, O_SHEAR_USE, O_UNLOAD, O_LAT_VEL, O_FRICTION, O_EDGE_SINE = range(8)
@@ -56,7 +57,8 @@ S_LENGTH = 35           # sub-segment length L (static)
 # force, lateral force, friction force, shear utilisation, lateral velocity, force (x, y)
 S_FACTOR, S_VX, S_VY, S_VZ, S_UX, S_UY, S_FP, S_FLAT, S_FF, S_USE, S_VLAT, S_FX, S_FY = \
     range(36, 49)
-N_SCRATCH = 49
+S_FRONTAL = 49          # deepest edge penetration among the sub-segments ahead
+N_SCRATCH = 50
 OUTPUT_NAMES = ("penetration", "normal_force", "lateral_force", "shear_utilisation",
                 "unloading_factor", "lateral_velocity", "friction_force", "local_edge_sine")
 
@@ -322,25 +324,25 @@ def _make_numba_kernel():
             w[S_DEPTH, k] = max(max(w[S_DL, k], w[S_DR, k]), 0.0)
 
     @numba.njit(**fm)
-    def _unloading(ski_start, rule, f1, f2, w, out):
-        # seed 002 eqs 2-4: the frontal maximum over the sub-segments ahead (tip -> tail)
+    def _frontal_maximum(ski_start, w):
+        # e_max of seed 002 eq 2: the running maximum from the tip, over j ahead of k
         for i in range(ski_start.shape[0] - 1):
             frontal = 0.0
             for k in range(ski_start[i + 1] - 1, ski_start[i] - 1, -1):
-                depth = w[S_DEPTH, k]
-                if rule == 0 or depth >= frontal:
-                    factor = 1.0
-                elif rule == 2:
-                    factor = 0.0
-                else:
-                    ratio = depth / frontal if frontal > 0 else 1.0
-                    factor = min(1.0, max(0.0, (ratio - f1) / (f2 - f1)))
-                if depth > frontal:
-                    frontal = depth
-                w[S_FACTOR, k] = factor
-                out[k, O_DEPTH] = depth
-                out[k, O_EDGE_SINE] = w[S_SINE, k]
-                out[k, O_UNLOAD] = factor
+                w[S_FRONTAL, k] = frontal
+                frontal = max(frontal, w[S_DEPTH, k])
+
+    @numba.njit(**fm)
+    def _unloading(rule, f1, f2, w):
+        # seed 002 eqs 3-4 (rule 1), seed 001 (rule 2: no force behind a deeper front), none
+        inv = 1.0 / (f2 - f1)
+        for k in range(w.shape[1]):
+            depth = w[S_DEPTH, k]
+            frontal = w[S_FRONTAL, k]
+            ratio = depth / (frontal if frontal > 0.0 else 1.0)
+            scaled = min(1.0, max(0.0, (ratio - f1) * inv))
+            unloaded = 0.0 if rule == 2 else scaled
+            w[S_FACTOR, k] = 1.0 if (rule == 0) | (depth >= frontal) else unloaded
 
     @numba.njit(**fm)
     def _point_velocity(cvel, subtree_com, body_rootid, sub_int, w):
@@ -413,29 +415,55 @@ def _make_numba_kernel():
             w[S_FY, k] = -w[S_FLAT, k] * ux + ff * uy
 
     @numba.njit(**fm)
-    def _accumulate(xipos, sub_int, w, xfrc, out):
-        # forces and their moments about each body's mass centre; the diagnostics
-        for k in range(sub_int.shape[0]):
+    def _accumulate(xipos, sub_int, w, xfrc):
+        # forces and their moments about each body's mass centre, summed over the run of
+        # consecutive sub-segments of each body in registers
+        K = sub_int.shape[0]
+        k = 0
+        while k < K:
+            b = sub_int[k, 0]
+            cx = xipos[b, 0]
+            cy = xipos[b, 1]
+            cz = xipos[b, 2]
+            sx = 0.0
+            sy = 0.0
+            sz = 0.0
+            mx = 0.0
+            my = 0.0
+            mz = 0.0
+            while k < K and sub_int[k, 0] == b:
+                if w[S_DL, k] > 0.0 or w[S_DR, k] > 0.0:
+                    fx = w[S_FX, k]
+                    fy = w[S_FY, k]
+                    fz = w[S_FP, k]
+                    ax = w[S_PX, k] - cx
+                    ay = w[S_PY, k] - cy
+                    az = w[S_PZ, k] - cz
+                    sx += fx
+                    sy += fy
+                    sz += fz
+                    mx += ay * fz - az * fy
+                    my += az * fx - ax * fz
+                    mz += ax * fy - ay * fx
+                k += 1
+            xfrc[b, 0] += sx
+            xfrc[b, 1] += sy
+            xfrc[b, 2] += sz
+            xfrc[b, 3] += mx
+            xfrc[b, 4] += my
+            xfrc[b, 5] += mz
+
+    @numba.njit(**fm)
+    def _diagnostics(w, out):
+        for k in range(w.shape[1]):
+            out[k, O_DEPTH] = w[S_DEPTH, k]
             out[k, O_NORMAL] = w[S_FP, k]
             out[k, O_LATERAL] = w[S_FLAT, k]
             out[k, O_SHEAR_USE] = w[S_USE, k]
+            out[k, O_UNLOAD] = w[S_FACTOR, k]
             out[k, O_LAT_VEL] = w[S_VLAT, k]
             out[k, O_FRICTION] = w[S_FF, k]
-            if w[S_DL, k] <= 0.0 and w[S_DR, k] <= 0.0:
-                continue
-            b = sub_int[k, 0]
-            fx = w[S_FX, k]
-            fy = w[S_FY, k]
-            fz = w[S_FP, k]
-            ax = w[S_PX, k] - xipos[b, 0]
-            ay = w[S_PY, k] - xipos[b, 1]
-            az = w[S_PZ, k] - xipos[b, 2]
-            xfrc[b, 0] += fx
-            xfrc[b, 1] += fy
-            xfrc[b, 2] += fz
-            xfrc[b, 3] += ay * fz - az * fy
-            xfrc[b, 4] += az * fx - ax * fz
-            xfrc[b, 5] += ax * fy - ay * fx
+            out[k, O_EDGE_SINE] = w[S_SINE, k]
 
     @numba.njit(cache=True, fastmath=True, boundscheck=False)
     def kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
@@ -474,13 +502,18 @@ def _make_numba_kernel():
         _force_point(scratch)
         _edge_tangent(scratch)
         # ---- pass 2: unloading (frontal max, tip -> tail), then the forces
-        _unloading(ski_start, rule, f1, f2, scratch, out)
+        _frontal_maximum(ski_start, scratch)
+        _unloading(rule, f1, f2, scratch)
         _point_velocity(cvel, subtree_com, body_rootid, sub_int, scratch)
         _normal_force(H, c_damp, scratch)
         _unit_tangent(scratch)
         _shear(pstar, inv_v_shear, shear_unload, scratch)
         _friction(mu0, mu1, v_fric2, scratch)
-        _accumulate(xipos, sub_int, scratch, xfrc, out)
+        _accumulate(xipos, sub_int, scratch, xfrc)
+        # the per-sub-segment diagnostics in `out` (the stepping loops skip them on the steps
+        # after which nothing reads them)
+        if params[P_SKIP_DIAGNOSTICS] < 0.5:
+            _diagnostics(scratch, out)
         if drag_body >= 0:
             root = body_rootid[drag_body]
             rx = xipos[drag_body, 0] - subtree_com[root, 0]

@@ -51,12 +51,15 @@ def _build_sledge_loop(step1, step2):
 
     kernel = kn.get_numba_kernel()
     project = kn.get_numba_projection()
+    skip = kn.P_SKIP_DIAGNOSTICS
 
     @numba.njit(cache=False)
     def run(n, mptr, dptr, xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int,
             sub_float, ski_start, params, wrench, out, scratch, body_parentid, dof_bodyid, cdof,
             spatial, qfrc):
-        for _ in range(n):
+        for i in range(n):
+            # the diagnostics in `out` only after the last step (what the recorder reads)
+            params[skip] = 1.0 if i < n - 1 else 0.0
             step1(mptr, dptr)
             kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                    ski_start, params, wrench, out, scratch)

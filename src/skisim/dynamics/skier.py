@@ -237,7 +237,7 @@ def _make_step():
     contact = kn.get_numba_kernel()
     project = kn.get_numba_projection()
     evaluate = prog.compiled_evaluate()
-    O_LATERAL, O_NORMAL, O_LAT_VEL = kn.O_LATERAL, kn.O_NORMAL, kn.O_LAT_VEL
+    O_LATERAL, P_SKIP = kn.O_LATERAL, kn.P_SKIP_DIAGNOSTICS
     P_SHEAR, P_V_SHEAR = kn.P_SHEAR, kn.P_V_SHEAR
     targets = prog.compiled_driving_targets()
 
@@ -267,7 +267,7 @@ def _make_step():
                     deep = max(dL, dR)
                     if deep <= 0.0:
                         continue
-                    v_lat = out[k, O_LAT_VEL]
+                    v_lat = scratch[kn.S_VLAT, k]
                     ramp_r = min(1.0, max(0.0, v_lat / v_r))
                     ramp_l = min(1.0, max(0.0, -v_lat / v_r))
                     L = sub_float[k, 2]
@@ -288,15 +288,17 @@ def _make_step():
                     xfrc[b, 3] += -az * fy
                     xfrc[b, 4] += az * fx
                     xfrc[b, 5] += ax * fy - ay * fx
-                    out[k, O_LATERAL] += extra
+                    scratch[kn.S_FLAT, k] += extra
+                    if params[P_SKIP] < 0.5:
+                        out[k, O_LATERAL] += extra
             # step sums of each ski's total lateral and normal force (the recorder averages
             # them over its interval: the shear ramp chatters from step to step)
             for i in range(ski_start.shape[0] - 1):
                 lat = 0.0
                 nor = 0.0
                 for k in range(ski_start[i], ski_start[i + 1]):
-                    lat += out[k, O_LATERAL]
-                    nor += out[k, O_NORMAL]
+                    lat += scratch[kn.S_FLAT, k]
+                    nor += scratch[kn.S_FP, k]
                 acc[i, 0] += lat
                 acc[i, 1] += nor
             acc[0, 2] += 1.0
@@ -323,12 +325,15 @@ def _build_step_loop(step1, step2):
     import numba
 
     f = get_step_function()
+    P_SKIP = kn.P_SKIP_DIAGNOSTICS
 
     @numba.njit(cache=False)
     def run(n, mptr, dptr, t, dt, lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat,
             xipos, cvel, subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out,
             scratch, parent, dofbody, cdof, spatial, use_snow, acc):
-        for _ in range(n):
+        for i in range(n):
+            # the diagnostics in `out` only after the last step (what the recorder reads)
+            params[P_SKIP] = 1.0 if i < n - 1 else 0.0
             step1(mptr, dptr)
             f(t + lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos, cvel,
               subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out, scratch,
