@@ -64,13 +64,21 @@ def step_functions():
 
 
 def compiled_loop(name: str, build):
-    """The stepping loop ``name``, built once per process by ``build(mj_step1, mj_step2)`` (a
-    numba function embedding the library's function addresses, which numba cannot cache on
-    disk), or None without the C step functions (the caller keeps its Python loop)."""
+    """The stepping loop ``name`` as ``loop(n, model_ptr, data_ptr, *args)``, or None without
+    the C step functions (the caller keeps its Python loop).
+
+    ``build()`` returns a numba function ``run(step1, step2, n, model_ptr, data_ptr, *args)``:
+    the step functions are passed as ctypes function-pointer arguments, not captured, so that
+    numba can cache the loop on disk (a new process then loads it instead of compiling it)."""
     key = ("loop", name)
     if key not in _CACHE:
         steps = step_functions()
-        _CACHE[key] = None if steps is None else build(*steps)
+        if steps is None:
+            _CACHE[key] = None
+        else:
+            run = build()
+            step1, step2 = steps
+            _CACHE[key] = lambda *args: run(step1, step2, *args)
     return _CACHE[key]
 
 

@@ -200,9 +200,26 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
     return xfrc, out
 
 
-def _make_numba_kernel():
-    import numba
+# the kernel's loops, compiled by _make_kernel_loops() into these module globals: the kernel
+# refers to them as globals, not closure variables, which is what lets numba cache it on disk
+_fill_statics = None
+_gather_frames = None
+_smoothed_axis = None
+_cross_section = None
+_force_point = None
+_edge_tangent = None
+_frontal_maximum = None
+_unloading = None
+_point_velocity = None
+_normal_force = None
+_unit_tangent = None
+_shear = None
+_friction = None
+_accumulate = None
+_diagnostics = None
 
+
+def _make_kernel_loops(numba) -> dict:
     fm = dict(cache=True, fastmath=True, boundscheck=False, error_model="numpy")
 
     @numba.njit(**fm)
@@ -465,6 +482,31 @@ def _make_numba_kernel():
             out[k, O_FRICTION] = w[S_FF, k]
             out[k, O_EDGE_SINE] = w[S_SINE, k]
 
+    return {
+        "_fill_statics": _fill_statics,
+        "_gather_frames": _gather_frames,
+        "_smoothed_axis": _smoothed_axis,
+        "_cross_section": _cross_section,
+        "_force_point": _force_point,
+        "_edge_tangent": _edge_tangent,
+        "_frontal_maximum": _frontal_maximum,
+        "_unloading": _unloading,
+        "_point_velocity": _point_velocity,
+        "_normal_force": _normal_force,
+        "_unit_tangent": _unit_tangent,
+        "_shear": _shear,
+        "_friction": _friction,
+        "_accumulate": _accumulate,
+        "_diagnostics": _diagnostics,
+    }
+
+
+def _make_numba_kernel():
+    import numba
+
+    if globals()["_accumulate"] is None:
+        globals().update(_make_kernel_loops(numba))
+
     @numba.njit(cache=True, fastmath=True, boundscheck=False)
     def kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                ski_start, params, xfrc, out, scratch):
@@ -649,3 +691,39 @@ def get_numba_kernel():
     if _NUMBA_KERNEL is None:
         _NUMBA_KERNEL = _make_numba_kernel()
     return _NUMBA_KERNEL
+
+
+def build_sledge_loop():
+    """``run(step1, step2, n, model_ptr, data_ptr, *SkiPhysics.kernel_args())``: n steps of
+    ``mj_step1`` -> kernel -> projection -> ``mj_step2`` in one compiled call
+    (:mod:`skisim.dynamics.engine` passes the C step functions).
+
+    Cached on disk: it lives in this module with everything it calls, because numba keys a
+    cached function on its own source file only (a change to a callee elsewhere would leave a
+    stale loop). It refers to the kernel and the projection as module globals, not closure
+    variables, which numba cannot cache."""
+    import numba
+
+    global _LOOP_KERNEL, _LOOP_PROJECT
+    _LOOP_KERNEL = get_numba_kernel()
+    _LOOP_PROJECT = get_numba_projection()
+
+    @numba.njit(cache=True)
+    def run(step1, step2, n, mptr, dptr, xpos, xmat, xipos, cvel, subtree_com, body_rootid,
+            sub_int, sub_float, ski_start, params, wrench, out, scratch, body_parentid,
+            dof_bodyid, cdof, spatial, qfrc):
+        for i in range(n):
+            # the diagnostics in `out` only after the last step (what the recorder reads)
+            params[P_SKIP_DIAGNOSTICS] = 1.0 if i < n - 1 else 0.0
+            step1(mptr, dptr)
+            _LOOP_KERNEL(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+                         ski_start, params, wrench, out, scratch)
+            _LOOP_PROJECT(wrench, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid,
+                          cdof, spatial, qfrc)
+            step2(mptr, dptr)
+
+    return run
+
+
+_LOOP_KERNEL = None
+_LOOP_PROJECT = None

@@ -46,35 +46,11 @@ def _contact_and_project(kernel, project, xpos, xmat, xipos, cvel, subtree_com, 
             qfrc)
 
 
-def _build_sledge_loop(step1, step2):
-    import numba
-
-    kernel = kn.get_numba_kernel()
-    project = kn.get_numba_projection()
-    skip = kn.P_SKIP_DIAGNOSTICS
-
-    @numba.njit(cache=False)
-    def run(n, mptr, dptr, xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int,
-            sub_float, ski_start, params, wrench, out, scratch, body_parentid, dof_bodyid, cdof,
-            spatial, qfrc):
-        for i in range(n):
-            # the diagnostics in `out` only after the last step (what the recorder reads)
-            params[skip] = 1.0 if i < n - 1 else 0.0
-            step1(mptr, dptr)
-            kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
-                   ski_start, params, wrench, out, scratch)
-            project(wrench, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid, cdof,
-                    spatial, qfrc)
-            step2(mptr, dptr)
-
-    return run
-
-
 def compiled_sledge_loop():
     """``run(n, model_ptr, data_ptr, *SkiPhysics.kernel_args())``: n steps of step1 -> numba
     kernel -> projection -> step2 in one compiled call (:mod:`skisim.dynamics.engine`), or
     None without the C step functions."""
-    return engine.compiled_loop("sledge", _build_sledge_loop)
+    return engine.compiled_loop("sledge", kn.build_sledge_loop)
 
 
 class SkiPhysics:

@@ -231,36 +231,45 @@ def build_skier(ski: Ski, skier: Skier, inclination: float, solver: DynamicsSolv
 _STEP = None
 
 
+# the compiled pieces the per-step function and its loop call (module globals). The two are
+# not cached on disk: they call code in kernel.py and program.py, and numba keys a cached
+# function on its own source file only, so an edit there would leave them stale
+_CONTACT = None
+_PROJECT = None
+_EVALUATE = None
+_TARGETS = None
+_STEP_FN = None
+
+
 def _make_step():
     import numba
 
-    contact = kn.get_numba_kernel()
-    project = kn.get_numba_projection()
-    evaluate = prog.compiled_evaluate()
-    O_LATERAL, P_SKIP = kn.O_LATERAL, kn.P_SKIP_DIAGNOSTICS
-    P_SHEAR, P_V_SHEAR = kn.P_SHEAR, kn.P_V_SHEAR
-    targets = prog.compiled_driving_targets()
+    global _CONTACT, _PROJECT, _EVALUATE, _TARGETS
+    _CONTACT = kn.get_numba_kernel()
+    _PROJECT = kn.get_numba_projection()
+    _EVALUATE = prog.compiled_evaluate()
+    _TARGETS = prog.compiled_driving_targets()
 
     @numba.njit(cache=False)
     def control_and_contact(t_next, qpos, qvel, eq_data, qfrc_applied, ctrl_index, program, state,
                             leg_params, tgt, xpos, xmat, xipos, cvel, subtree_com, body_rootid,
                             sub_int, sub_float, ski_start, params, xfrc, out, scratch,
                             body_parentid, dof_bodyid, cdof, spatial, use_snow, acc):
-        evaluate(t_next, qvel[ctrl_index[0]], qvel[ctrl_index[1]], qpos[ctrl_index[8]],
-                 qvel[ctrl_index[2]], program, state)
-        targets(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[0], leg_params[1],
-                leg_params[2], leg_params[3], tgt)
+        _EVALUATE(t_next, qvel[ctrl_index[0]], qvel[ctrl_index[1]], qpos[ctrl_index[8]],
+                  qvel[ctrl_index[2]], program, state)
+        _TARGETS(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[0], leg_params[1],
+                 leg_params[2], leg_params[3], tgt)
         for j in range(5):
             eq_data[ctrl_index[3 + j], 0] = tgt[j]
         if use_snow:
-            contact(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
-                    ski_start, params, xfrc, out, scratch)
+            _CONTACT(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+                     ski_start, params, xfrc, out, scratch)
             if leg_params[4] > 0.5:
                 # groove shear (option): the edge in the snow also resists inward motion,
                 # F = -sign(v_l) p* max(e_l, e_r) L min(1, |v_l| / v_r); added to the seed's
                 # one-sided law already applied by the kernel
-                pstar = params[P_SHEAR]
-                v_r = params[P_V_SHEAR]
+                pstar = params[kn.P_SHEAR]
+                v_r = params[kn.P_V_SHEAR]
                 for k in range(sub_int.shape[0]):
                     dL = max(scratch[kn.S_DL, k], 0.0)
                     dR = max(scratch[kn.S_DR, k], 0.0)
@@ -289,8 +298,8 @@ def _make_step():
                     xfrc[b, 4] += az * fx
                     xfrc[b, 5] += ax * fy - ay * fx
                     scratch[kn.S_FLAT, k] += extra
-                    if params[P_SKIP] < 0.5:
-                        out[k, O_LATERAL] += extra
+                    if params[kn.P_SKIP_DIAGNOSTICS] < 0.5:
+                        out[k, kn.O_LATERAL] += extra
             # step sums of each ski's total lateral and normal force (the recorder averages
             # them over its interval: the shear ramp chatters from step to step)
             for i in range(ski_start.shape[0] - 1):
@@ -303,8 +312,8 @@ def _make_step():
                 acc[i, 1] += nor
             acc[0, 2] += 1.0
             # the snow's body wrenches (xfrc) as generalised forces: overwrites qfrc_applied
-            project(xfrc, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid, cdof,
-                    spatial, qfrc_applied)
+            _PROJECT(xfrc, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid, cdof,
+                     spatial, qfrc_applied)
         else:
             for i in range(qfrc_applied.shape[0]):
                 qfrc_applied[i] = 0.0
@@ -321,23 +330,23 @@ def get_step_function():
     return _STEP
 
 
-def _build_step_loop(step1, step2):
+def _build_step_loop():
     import numba
 
-    f = get_step_function()
-    P_SKIP = kn.P_SKIP_DIAGNOSTICS
+    global _STEP_FN
+    _STEP_FN = get_step_function()
 
     @numba.njit(cache=False)
-    def run(n, mptr, dptr, t, dt, lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat,
-            xipos, cvel, subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out,
-            scratch, parent, dofbody, cdof, spatial, use_snow, acc):
+    def run(step1, step2, n, mptr, dptr, t, dt, lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg,
+            xpos, xmat, xipos, cvel, subtree_com, bodyroot, sub_int, sub_float, ski_start,
+            params, xfrc, out, scratch, parent, dofbody, cdof, spatial, use_snow, acc):
         for i in range(n):
             # the diagnostics in `out` only after the last step (what the recorder reads)
-            params[P_SKIP] = 1.0 if i < n - 1 else 0.0
+            params[kn.P_SKIP_DIAGNOSTICS] = 1.0 if i < n - 1 else 0.0
             step1(mptr, dptr)
-            f(t + lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos, cvel,
-              subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out, scratch,
-              parent, dofbody, cdof, spatial, use_snow, acc)
+            _STEP_FN(t + lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos,
+                     cvel, subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc,
+                     out, scratch, parent, dofbody, cdof, spatial, use_snow, acc)
             step2(mptr, dptr)
             t += dt
 
