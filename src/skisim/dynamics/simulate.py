@@ -143,12 +143,17 @@ class _Recorder:
         self.n += 1
 
     def fields(self) -> dict:
-        """Per sub-segment time series (time, ski, xi) from the recorded kernel outputs."""
-        shape = (self.n, self.ph.n_ski, -1)
-        col = lambda c: self.raw[: self.n, :, c].reshape(shape)  # noqa: E731
-        return {"depth": col(kn.O_DEPTH), "normal": col(kn.O_NORMAL),
-                "lateral": col(kn.O_LATERAL), "use": col(kn.O_SHEAR_USE),
-                "local_edge": np.arcsin(np.clip(col(kn.O_EDGE_SINE), -1.0, 1.0))}
+        return kernel_fields(self.raw[: self.n], self.ph.n_ski)
+
+
+def kernel_fields(raw, n_ski: int) -> dict:
+    """Per sub-segment time series (time, ski, xi) from recorded kernel outputs ``raw``
+    (n, K, N_OUT): penetration [m], normal_force, lateral_force [N], shear_utilisation [-],
+    local_edge_angle [rad]."""
+    col = lambda c: raw[:, :, c].reshape(raw.shape[0], n_ski, -1)  # noqa: E731
+    return {"penetration": col(kn.O_DEPTH), "normal_force": col(kn.O_NORMAL),
+            "lateral_force": col(kn.O_LATERAL), "shear_utilisation": col(kn.O_SHEAR_USE),
+            "local_edge_angle": np.arcsin(np.clip(col(kn.O_EDGE_SINE), -1.0, 1.0))}
 
 
 def record_chunks(duration: float, dt: float, record_interval: float) -> list[int]:
@@ -161,6 +166,48 @@ def record_chunks(duration: float, dt: float, record_interval: float) -> list[in
     if remaining % per_record:
         chunks.append(remaining % per_record)
     return chunks
+
+
+def run_recorded(ph, make_recorder, duration: float, solver, progress, stop):
+    """The run phase shared by the sledge and the skier: one step, a record, then chunks of
+    steps (:func:`record_chunks`) each followed by a record, a progress update and the
+    model's ``stop(ph, rec)`` check, which returns ``(status, message)`` to end the run or None.
+
+    Returns ``(rec, status, message, run_wall)``: the recorder ``make_recorder(n_records)``;
+    "completed", the stop's status, or "diverged" (:class:`DivergenceError`); the wall time of
+    the chunks. [s]
+    """
+    chunks = record_chunks(duration, ph.model.opt.timestep, solver.record_interval)
+    rec = make_recorder(len(chunks) + 1)
+    ph.step(1)            # one step so the kernel outputs describe the launch state
+    rec.record()
+    status, message = STATUS_COMPLETED, ""
+    update = _progress_bar(progress, duration)
+    run0 = _time.perf_counter()
+    try:
+        for steps in chunks:
+            advance(ph, steps, solver.check_interval)
+            rec.record()
+            if update:
+                update(ph.time, duration)
+            ended = stop(ph, rec)
+            if ended is not None:
+                status, message = ended
+                break
+    except DivergenceError as exc:
+        status, message = "diverged", str(exc)
+    run_wall = _time.perf_counter() - run0
+    if update and status != STATUS_COMPLETED:
+        update(duration, duration)
+    return rec, status, message, run_wall
+
+
+def stopped(ph):
+    """(status, message) once the model has slowed below ``STOP_SPEED`` after 0.5 s, else
+    None."""
+    if ph.time > 0.5 and ph.speed() < STOP_SPEED:
+        return "stopped", f"speed below {STOP_SPEED} m/s at t = {ph.time:.2f} s"
+    return None
 
 
 def advance(ph, steps: int, check_interval: int) -> None:
@@ -230,32 +277,16 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
     ph = prepare_sledge(scenario, ski, snow, slope, sledge, solver, contact)
     settle_wall = _time.perf_counter() - wall0
     launch(ph, scenario.v0)
-    dt = ph.model.opt.timestep
-    chunks = record_chunks(scenario.duration, dt, solver.record_interval)
-    rec = _Recorder(ph, len(chunks) + 1)
-    ph.step(1)            # one step so the kernel outputs describe the launch state
-    rec.record()
-    status, message = STATUS_COMPLETED, ""
     up0 = ph.frame_up()
-    update = _progress_bar(progress, scenario.duration)
-    run0 = _time.perf_counter()
-    try:
-        for steps in chunks:
-            advance(ph, steps, solver.check_interval)
-            rec.record()
-            if update:
-                update(ph.time, scenario.duration)
-            if ph.time > 0.5 and ph.speed() < STOP_SPEED:
-                status, message = "stopped", f"speed below {STOP_SPEED} m/s at t = {ph.time:.2f} s"
-                break
-            if float(np.dot(ph.frame_up(), up0)) < math.cos(TIP_ANGLE):
-                status, message = "tipped", f"frame tilted > 45 deg at t = {ph.time:.2f} s"
-                break
-    except DivergenceError as exc:
-        status, message = "diverged", str(exc)
-    run_wall = _time.perf_counter() - run0
-    if update and status != STATUS_COMPLETED:
-        update(scenario.duration, scenario.duration)
+
+    def stop(ph, rec):
+        ended = stopped(ph)
+        if ended is None and float(np.dot(ph.frame_up(), up0)) < math.cos(TIP_ANGLE):
+            ended = "tipped", f"frame tilted > 45 deg at t = {ph.time:.2f} s"
+        return ended
+
+    rec, status, message, run_wall = run_recorded(
+        ph, lambda n: _Recorder(ph, n), scenario.duration, solver, progress, stop)
     return _to_dataset(rec, ph, status, message, wall=_time.perf_counter() - wall0,
                        run_wall=run_wall, settle_wall=settle_wall, snow=snow, contact=contact)
 
@@ -284,14 +315,14 @@ def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall,
         "frame_tilt": var(np.arccos(np.clip(rec.up[:n, 2], -1, 1)), ("time",), "rad",
                           "tilt of the frame's vertical axis from the snow normal"),
         "edge_angle": var(rec.edge[:n], ("time", "ski"), "rad", "edge angle at the binding"),
-        "penetration": var(f["depth"], tsx, "m", "edge penetration normal to the snow"),
-        "normal_force": var(f["normal"], tsx, "N",
+        "penetration": var(f["penetration"], tsx, "m", "edge penetration normal to the snow"),
+        "normal_force": var(f["normal_force"], tsx, "N",
                             "penetration force of the sub-segment, normal to the snow"),
-        "lateral_force": var(f["lateral"], tsx, "N",
+        "lateral_force": var(f["lateral_force"], tsx, "N",
                              "shear force of the sub-segment in the snow plane, + = rightward"),
-        "shear_utilisation": var(f["use"], tsx, "1",
+        "shear_utilisation": var(f["shear_utilisation"], tsx, "1",
                                  "shear force / p* e L (1 = at the shear limit)"),
-        "local_edge_angle": var(f["local_edge"], tsx, "rad",
+        "local_edge_angle": var(f["local_edge_angle"], tsx, "rad",
                                 "edge angle of the running surface at the sub-segment"),
     }
     ds = xr.Dataset(data_vars, coords={

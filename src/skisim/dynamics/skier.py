@@ -49,13 +49,12 @@ from ..specs.skier import EdgeProgram, SequenceScenario, Skier
 from . import engine
 from . import kernel as kn
 from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
-from .physics import DivergenceError, SkiPhysics
-from .simulate import advance, record_chunks, settle_at_rest
+from .physics import SkiPhysics
+from .simulate import STATUS_COMPLETED, kernel_fields, run_recorded, settle_at_rest, stopped
 
 __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
            "run_skier_case", "default_skier_solver", "mounting_xi", "STATUS_COMPLETED"]
 
-STATUS_COMPLETED = "completed"
 SIDES = ("left", "right")
 CARRIER_JOINTS = ("skier_x", "skier_y", "skier_z", "skier_yaw", "skier_pitch", "skier_roll")
 FALL_ANGLE = math.radians(60.0)     # |skier axis from the snow normal - lean| > this: fallen
@@ -609,11 +608,9 @@ class _Recorder:
         self.n = 0
         self.s = {k: np.zeros(n_max) for k in _SCALARS}
         self.k = {k: np.zeros((n_max, 2)) for k in _PER_SKI}
-        nx = ph.n_sub_per_ski
         nj = len(ph.bend_qadr[0])
         # the kernel's per-sub-segment outputs, one copy per record (split in fields())
         self.raw = np.zeros((n_max,) + ph.out.shape, dtype=np.float32)
-        self.nx = nx
         self.bend = np.zeros((n_max, 2, nj), dtype=np.float32)
         self.twist = np.zeros((n_max, 2, len(ph.twist_qadr[0])), dtype=np.float32)
 
@@ -667,19 +664,7 @@ class _Recorder:
         self.n += 1
 
     def fields(self) -> dict:
-        """Per sub-segment time series (time, ski, xi) from the recorded kernel outputs."""
-        shape = (self.n, 2, self.nx)
-        col = lambda c: self.raw[: self.n, :, c].reshape(shape)  # noqa: E731
-        return {"penetration": col(kn.O_DEPTH), "normal_force": col(kn.O_NORMAL),
-                "lateral_force": col(kn.O_LATERAL), "shear_utilisation": col(kn.O_SHEAR_USE),
-                "local_edge_angle": np.arcsin(np.clip(col(kn.O_EDGE_SINE), -1.0, 1.0))}
-
-
-def _progress(progress, total):
-    """The same progress bar as the sledge's (:func:`skisim.dynamics.simulate._progress_bar`)."""
-    from .simulate import _progress_bar
-
-    return _progress_bar(progress, total)
+        return kernel_fields(self.raw[: self.n], self.ph.n_ski)
 
 
 def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
@@ -722,39 +707,24 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
     ph = prepare_skier(ski, snow, slope, skier, program, scenario, solver, contact)
     settle_wall = _time.perf_counter() - wall0
     launch_skier(ph, scenario.v0, scenario.start_yaw_rate)
-    dt = ph.model.opt.timestep
-    chunks = record_chunks(scenario.duration, dt, solver.record_interval)
-    rec = _Recorder(ph, len(chunks) + 1)
-    ph.step(1)
-    rec.record()
-    status, message = STATUS_COMPLETED, ""
-    update = _progress(progress, scenario.duration)
-    run0 = _time.perf_counter()
-    airborne = 0
-    try:
-        for steps in chunks:
-            advance(ph, steps, solver.check_interval)
-            rec.record()
-            if update:
-                update(ph.time, scenario.duration)
-            i = rec.n - 1
-            tilt = math.acos(max(-1.0, min(1.0, ph.data.xmat[ph.skier_id, 8])))
-            if abs(tilt - abs(rec.s["roll"][i])) > FALL_ANGLE:
-                status, message = "fallen", f"skier tilted off its lean at t = {ph.time:.2f} s"
-                break
-            if ph.time > 0.5 and ph.speed() < 0.05:
-                status, message = "stopped", f"speed below 0.05 m/s at t = {ph.time:.2f} s"
-                break
-            airborne = airborne + 1 if rec.k["normal_total"][i].sum() <= 0.0 else 0
-            if airborne * solver.record_interval > AIRBORNE_TIME:
-                status, message = "airborne", (f"both skis off the snow for {AIRBORNE_TIME} s "
-                                               f"at t = {ph.time:.2f} s")
-                break
-    except DivergenceError as exc:
-        status, message = "diverged", str(exc)
-    run_wall = _time.perf_counter() - run0
-    if update and status != STATUS_COMPLETED:
-        update(scenario.duration, scenario.duration)
+    airborne = [0]
+
+    def stop(ph, rec):
+        i = rec.n - 1
+        tilt = math.acos(max(-1.0, min(1.0, ph.data.xmat[ph.skier_id, 8])))
+        if abs(tilt - abs(rec.s["roll"][i])) > FALL_ANGLE:
+            return "fallen", f"skier tilted off its lean at t = {ph.time:.2f} s"
+        ended = stopped(ph)
+        if ended is not None:
+            return ended
+        airborne[0] = airborne[0] + 1 if rec.k["normal_total"][i].sum() <= 0.0 else 0
+        if airborne[0] * solver.record_interval > AIRBORNE_TIME:
+            return "airborne", (f"both skis off the snow for {AIRBORNE_TIME} s at t = "
+                                f"{ph.time:.2f} s")
+        return None
+
+    rec, status, message, run_wall = run_recorded(
+        ph, lambda n: _Recorder(ph, n), scenario.duration, solver, progress, stop)
     return _to_dataset(rec, ph, status, message, _time.perf_counter() - wall0, run_wall,
                        settle_wall, snow, contact, skier, program, scenario, slope)
 
