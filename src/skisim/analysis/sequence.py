@@ -237,11 +237,11 @@ def turn_metrics(ds, turn: dict, window_deg=WINDOW_DEG) -> dict:
     # the loaded ski carries the larger load normal to its base, N cos(theta) + |S| sin(theta)
     # (snow-normal force N, in-plane side force S): on hard snow the outer ski takes the side
     # force and the inner one more of the snow-normal force
-    edge_angle = np.abs(ds["edge_angle"].values[sl])
+    edge = np.abs(ds["edge_angle"].values[sl])
     key = "_mean" if "normal_mean" in ds else "_total"
     normal = ds["normal" + key].values[sl]
     side = np.abs(ds["lateral" + key].values[sl])
-    base_load = normal * np.cos(edge_angle) + side * np.sin(edge_angle)
+    base_load = normal * np.cos(edge) + side * np.sin(edge)
     loaded = int(np.argmax(base_load[mask].mean(axis=0)))
     unloaded = 1 - loaded
     tail, shovel = float(a["tail_contact_xi_m"]), float(a["shovel_contact_xi_m"])
@@ -250,7 +250,6 @@ def turn_metrics(ds, turn: dict, window_deg=WINDOW_DEG) -> dict:
     twist = ds["twist_angle"].values[sl]
     inside = (jx > tail) & (jx < shovel)
     rs = float(a["sidecut_radius_m"])
-    edge = np.abs(ds["edge_angle"].values[sl])
     names = list(ds["ski"].values)
     for label, s in (("loaded", loaded), ("unloaded", unloaded)):
         curvature = np.abs(bend[:, s, inside].sum(axis=-1))[mask].mean() / (shovel - tail)
