@@ -37,6 +37,7 @@ def main():
     import mujoco
 
     from skisim.data import ski_preset
+    from skisim.dynamics import kernel as kn
     from skisim.dynamics.simulate import launch, prepare_sledge, simulate_turn
     from skisim.specs import Slope, Snow
     from skisim.specs.dynamics import DynamicsSolver, Sledge, TurnScenario
@@ -55,7 +56,7 @@ def main():
     kernel = ph._kernel
     kargs = ph.kernel_args()
     t_kernel = _best(lambda: kernel(*kargs[:13]), 2000)
-    project = ph._project
+    project = kn.get_numba_projection()
     t_project = _best(lambda: project(*kargs[10:11], *kargs[2:3], *kargs[4:6], *kargs[13:]),
                       2000)
     d_free = mujoco.MjData(m)          # engine alone on a copy (no snow: free flight)

@@ -693,20 +693,42 @@ def get_numba_kernel():
     return _NUMBA_KERNEL
 
 
+def get_contact_and_project():
+    """``contact_and_project(*SkiPhysics.kernel_args())``, compiled: the kernel's body wrenches
+    and their projection into ``qfrc_applied``, one step's snow forces (called by the stepping
+    loop below and by the Python-driven steps)."""
+    import numba
+
+    global _LOOP_KERNEL, _LOOP_PROJECT, _CONTACT_AND_PROJECT
+    if _CONTACT_AND_PROJECT is None:
+        _LOOP_KERNEL = get_numba_kernel()
+        _LOOP_PROJECT = get_numba_projection()
+
+        @numba.njit(cache=True)
+        def contact_and_project(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int,
+                                sub_float, ski_start, params, wrench, out, scratch,
+                                body_parentid, dof_bodyid, cdof, spatial, qfrc):
+            _LOOP_KERNEL(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
+                         ski_start, params, wrench, out, scratch)
+            _LOOP_PROJECT(wrench, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid,
+                          cdof, spatial, qfrc)
+
+        _CONTACT_AND_PROJECT = contact_and_project
+    return _CONTACT_AND_PROJECT
+
+
 def build_sledge_loop():
     """``run(step1, step2, n, model_ptr, data_ptr, *SkiPhysics.kernel_args())``: n steps of
-    ``mj_step1`` -> kernel -> projection -> ``mj_step2`` in one compiled call
+    ``mj_step1`` -> :func:`get_contact_and_project` -> ``mj_step2`` in one compiled call
     (:mod:`skisim.dynamics.engine` passes the C step functions).
 
     Cached on disk: it lives in this module with everything it calls, because numba keys a
     cached function on its own source file only (a change to a callee elsewhere would leave a
-    stale loop). It refers to the kernel and the projection as module globals, not closure
-    variables, which numba cannot cache."""
+    stale loop). It refers to its callees as module globals, not closure variables, which
+    numba cannot cache."""
     import numba
 
-    global _LOOP_KERNEL, _LOOP_PROJECT
-    _LOOP_KERNEL = get_numba_kernel()
-    _LOOP_PROJECT = get_numba_projection()
+    get_contact_and_project()
 
     @numba.njit(cache=True)
     def run(step1, step2, n, mptr, dptr, xpos, xmat, xipos, cvel, subtree_com, body_rootid,
@@ -716,10 +738,9 @@ def build_sledge_loop():
             # the diagnostics in `out` only after the last step (what the recorder reads)
             params[P_SKIP_DIAGNOSTICS] = 1.0 if i < n - 1 else 0.0
             step1(mptr, dptr)
-            _LOOP_KERNEL(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
-                         ski_start, params, wrench, out, scratch)
-            _LOOP_PROJECT(wrench, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid,
-                          cdof, spatial, qfrc)
+            _CONTACT_AND_PROJECT(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int,
+                                 sub_float, ski_start, params, wrench, out, scratch,
+                                 body_parentid, dof_bodyid, cdof, spatial, qfrc)
             step2(mptr, dptr)
 
     return run
@@ -727,3 +748,4 @@ def build_sledge_loop():
 
 _LOOP_KERNEL = None
 _LOOP_PROJECT = None
+_CONTACT_AND_PROJECT = None

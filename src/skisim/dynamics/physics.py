@@ -37,15 +37,6 @@ class DivergenceError(RuntimeError):
                          f"{quantity} = {value!r}; try a smaller solver.timestep")
 
 
-def _contact_and_project(kernel, project, xpos, xmat, xipos, cvel, subtree_com, body_rootid,
-                         sub_int, sub_float, ski_start, params, wrench, out, scratch,
-                         body_parentid, dof_bodyid, cdof, spatial, qfrc):
-    kernel(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float, ski_start,
-           params, wrench, out, scratch)
-    project(wrench, xipos, subtree_com, body_rootid, body_parentid, dof_bodyid, cdof, spatial,
-            qfrc)
-
-
 def compiled_sledge_loop():
     """``run(n, model_ptr, data_ptr, *SkiPhysics.kernel_args())``: n steps of step1 -> numba
     kernel -> projection -> step2 in one compiled call (:mod:`skisim.dynamics.engine`), or
@@ -119,7 +110,7 @@ class SkiPhysics:
         self.set_snow(snow, drag_area)
         self.kernel_name = kernel
         self._kernel = kn.get_numba_kernel() if kernel == "numba" else None
-        self._project = kn.get_numba_projection() if kernel == "numba" else None
+        self._contact = kn.get_contact_and_project() if kernel == "numba" else None
         self._stepped = False      # the first step goes through the bindings (engine.py)
         # joint addresses of the hinges
         self.bend_qadr, self.bend_ref = [], []
@@ -180,7 +171,7 @@ class SkiPhysics:
         if self.snow is None:
             return
         if self._kernel is not None:
-            _contact_and_project(self._kernel, self._project, *self.kernel_args())
+            self._contact(*self.kernel_args())
         else:
             xfrc, out = kn.contact_forces_reference(
                 d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid, self.sub_int,
@@ -192,29 +183,31 @@ class SkiPhysics:
 
     def step(self, n: int = 1):
         """Advance ``n`` time steps (step1 -> kernel -> step2)."""
-        m, d = self.model, self.data
-        step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         if self._kernel is not None and self.snow is not None:
-            args = self.kernel_args()
             if not self._stepped and n > 0:      # the first step through the bindings
-                step1(m, d)
-                _contact_and_project(self._kernel, self._project, *args)
-                step2(m, d)
+                self._python_steps(1)
                 self._stepped = True
                 n -= 1
             loop = compiled_sledge_loop() if n > 1 else None
             if loop is not None:
-                loop(n, engine.model_pointer(m), engine.data_pointer(d), *args)
+                m, d = self.model, self.data
+                loop(n, engine.model_pointer(m), engine.data_pointer(d), *self.kernel_args())
                 return
-            for _ in range(n):
-                step1(m, d)
-                _contact_and_project(self._kernel, self._project, *args)
-                step2(m, d)
+        self._python_steps(n)
+
+    def _python_steps(self, n: int):
+        """``n`` steps driven from Python (the first step of a run, or without the compiled
+        loop)."""
+        m, d = self.model, self.data
+        step1, step2 = mujoco.mj_step1, mujoco.mj_step2
+        if self._kernel is not None and self.snow is not None:
+            contact, args = self._contact, self.kernel_args()
         else:
-            for _ in range(n):
-                step1(m, d)
-                self.apply_contact()
-                step2(m, d)
+            contact, args = self.apply_contact, ()
+        for _ in range(n):
+            step1(m, d)
+            contact(*args)
+            step2(m, d)
 
     def check_divergence(self):
         """Raise :class:`DivergenceError` if the state is not finite or a body is too fast."""
