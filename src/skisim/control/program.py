@@ -26,6 +26,7 @@ import math
 
 import numpy as np
 
+from .._numba import njit_cached
 from ..specs.skier import EdgeProgram
 
 __all__ = ["program_vector", "initial_state", "turn_edge_angles", "cosine_blend",
@@ -223,17 +224,9 @@ def evaluate_program(t, vx, vy, yaw, yaw_rate, program, state):
     return state[ST_LEFT], state[ST_RIGHT], state[ST_SERVO_TORQUE]
 
 
-_COMPILED = None
-
-
 def compiled_evaluate():
     """The numba-compiled program evaluation (same code as :func:`evaluate_program`)."""
-    global _COMPILED
-    if _COMPILED is None:
-        import numba
-
-        _COMPILED = numba.njit(cache=True)(_evaluate)
-    return _COMPILED
+    return njit_cached(_evaluate)
 
 
 def program_time_series(time, vx, vy, yaw, yaw_rate, program: EdgeProgram,
@@ -310,17 +303,9 @@ def driving_targets(left, right, com_height, stance_width, leg_extension, max_le
         out[4] = half * t
 
 
-_COMPILED_TARGETS = None
-
-
 def compiled_driving_targets():
     """numba-compiled :func:`driving_targets`."""
-    global _COMPILED_TARGETS
-    if _COMPILED_TARGETS is None:
-        import numba
-
-        _COMPILED_TARGETS = numba.njit(cache=True)(driving_targets)
-    return _COMPILED_TARGETS
+    return njit_cached(driving_targets)
 
 
 def program_angles_at(t, program_vec, state):

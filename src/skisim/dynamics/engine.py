@@ -27,6 +27,8 @@ import os
 
 import mujoco
 
+from .._numba import njit_cached
+
 __all__ = ["step_functions", "compiled_loop", "state_check", "model_pointer", "data_pointer",
            "library_path"]
 
@@ -114,8 +116,4 @@ def _state_check_py(qpos, qvel, cvel, max_speed):
 def state_check(qpos, qvel, cvel, max_speed) -> int:
     """Compiled divergence test of a MuJoCo state (see ``_state_check_py``): one pass, no
     temporaries (the numpy version cost 20 us every 50 steps)."""
-    if "state_check" not in _CACHE:
-        import numba
-
-        _CACHE["state_check"] = numba.njit(cache=True)(_state_check_py)
-    return _CACHE["state_check"](qpos, qvel, cvel, max_speed)
+    return njit_cached(_state_check_py)(qpos, qvel, cvel, max_speed)
