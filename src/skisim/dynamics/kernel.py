@@ -7,8 +7,8 @@ Two implementations of the same law (``docs/theory/snow_contact.md``):
 * :func:`contact_forces_numba` — one ``numba.njit`` call per time step, reading ``xpos``,
   ``xmat``, ``xipos``, ``cvel``, ``subtree_com`` and writing the body wrenches in place. Its
   geometry and force passes run as short loops over a structure-of-arrays work array
-  (``scratch``, the ``S_*`` rows) that LLVM vectorises (22 -> 14.5 us for the sledge's 608
-  sub-segments; only the tip-to-tail unloading scan, the gathers and the accumulation into
+  (``scratch``, the ``S_*`` rows) that LLVM vectorises (22 -> 13 us for the sledge's 608
+  sub-segments; only the tip-to-tail frontal-maximum scan, the gathers and the sums into
   the bodies stay scalar).
 
 Layout of the static data (built once by :mod:`skisim.dynamics.model`):
@@ -210,6 +210,7 @@ _force_point = None
 _edge_tangent = None
 _frontal_maximum = None
 _unloading = None
+_body_point_velocity = None
 _point_velocity = None
 _normal_force = None
 _unit_tangent = None
@@ -362,20 +363,30 @@ def _make_kernel_loops(numba) -> dict:
             w[S_FACTOR, k] = 1.0 if (rule == 0) | (depth >= frontal) else unloaded
 
     @numba.njit(**fm)
+    def body_point_velocity(cvel, subtree_com, body_rootid, b, px, py, pz):
+        # velocity of point p on body b: v + omega x (p - c), c the tree's mass centre
+        root = body_rootid[b]
+        rx = px - subtree_com[root, 0]
+        ry = py - subtree_com[root, 1]
+        rz = pz - subtree_com[root, 2]
+        wx = cvel[b, 0]
+        wy = cvel[b, 1]
+        wz = cvel[b, 2]
+        return (cvel[b, 3] + wy * rz - wz * ry, cvel[b, 4] + wz * rx - wx * rz,
+                cvel[b, 5] + wx * ry - wy * rx)
+
+    # a module global before the loops that call it are compiled (not a closure variable)
+    globals()["_body_point_velocity"] = body_point_velocity
+
+    @numba.njit(**fm)
     def _point_velocity(cvel, subtree_com, body_rootid, sub_int, w):
-        # velocity of the force point: v + omega x (p - c), c the tree's mass centre
+        # velocity of each sub-segment's force point
         for k in range(sub_int.shape[0]):
-            b = sub_int[k, 0]
-            root = body_rootid[b]
-            rx = w[S_PX, k] - subtree_com[root, 0]
-            ry = w[S_PY, k] - subtree_com[root, 1]
-            rz = w[S_PZ, k] - subtree_com[root, 2]
-            wx = cvel[b, 0]
-            wy = cvel[b, 1]
-            wz = cvel[b, 2]
-            w[S_VX, k] = cvel[b, 3] + wy * rz - wz * ry
-            w[S_VY, k] = cvel[b, 4] + wz * rx - wx * rz
-            w[S_VZ, k] = cvel[b, 5] + wx * ry - wy * rx
+            vx, vy, vz = _body_point_velocity(cvel, subtree_com, body_rootid, sub_int[k, 0],
+                                              w[S_PX, k], w[S_PY, k], w[S_PZ, k])
+            w[S_VX, k] = vx
+            w[S_VY, k] = vy
+            w[S_VZ, k] = vz
 
     @numba.njit(**fm)
     def _normal_force(H, c_damp, w):
@@ -491,6 +502,7 @@ def _make_kernel_loops(numba) -> dict:
         "_edge_tangent": _edge_tangent,
         "_frontal_maximum": _frontal_maximum,
         "_unloading": _unloading,
+        "_body_point_velocity": body_point_velocity,
         "_point_velocity": _point_velocity,
         "_normal_force": _normal_force,
         "_unit_tangent": _unit_tangent,
@@ -557,16 +569,9 @@ def _make_numba_kernel():
         if params[P_SKIP_DIAGNOSTICS] < 0.5:
             _diagnostics(scratch, out)
         if drag_body >= 0:
-            root = body_rootid[drag_body]
-            rx = xipos[drag_body, 0] - subtree_com[root, 0]
-            ry = xipos[drag_body, 1] - subtree_com[root, 1]
-            rz = xipos[drag_body, 2] - subtree_com[root, 2]
-            wx = cvel[drag_body, 0]
-            wy = cvel[drag_body, 1]
-            wz = cvel[drag_body, 2]
-            vx = cvel[drag_body, 3] + wy * rz - wz * ry
-            vy = cvel[drag_body, 4] + wz * rx - wx * rz
-            vz = cvel[drag_body, 5] + wx * ry - wy * rx
+            vx, vy, vz = _body_point_velocity(cvel, subtree_com, body_rootid, drag_body,
+                                              xipos[drag_body, 0], xipos[drag_body, 1],
+                                              xipos[drag_body, 2])
             v = np.sqrt(vx * vx + vy * vy + vz * vz)
             c = -0.5 * params[P_AIR_DENSITY] * params[P_DRAG_AREA] * v
             xfrc[drag_body, 0] += c * vx
