@@ -182,18 +182,28 @@ class SkiPhysics:
             self.out[:] = out
 
     def step(self, n: int = 1):
-        """Advance ``n`` time steps (step1 -> kernel -> step2)."""
-        if self._kernel is not None and self.snow is not None:
-            if not self._stepped and n > 0:      # the first step through the bindings
-                self._python_steps(1)
-                self._stepped = True
-                n -= 1
-            loop = compiled_sledge_loop() if n > 1 else None
-            if loop is not None:
-                m, d = self.model, self.data
-                loop(n, engine.model_pointer(m), engine.data_pointer(d), *self.kernel_args())
-                return
+        """Advance ``n`` time steps (step1 -> kernel -> step2): the first step of a run through
+        the bindings (MuJoCo errors surface as exceptions), the rest in the compiled loop."""
+        if not self._stepped and n > 0:
+            self._python_steps(1)
+            self._stepped = True
+            n -= 1
+        loop = self._loop() if n > 1 else None
+        if loop is not None:
+            m, d = self.model, self.data
+            loop(n, engine.model_pointer(m), engine.data_pointer(d), *self._loop_args())
+            return
         self._python_steps(n)
+
+    def _loop(self):
+        """The compiled n-step loop for the current set-up, or None (Python steps)."""
+        if self._kernel is None or self.snow is None:
+            return None
+        return compiled_sledge_loop()
+
+    def _loop_args(self) -> tuple:
+        """The loop's arguments after ``n`` and the model and data pointers."""
+        return self.kernel_args()
 
     def _python_steps(self, n: int):
         """``n`` steps driven from Python (the first step of a run, or without the compiled

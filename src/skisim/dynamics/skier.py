@@ -416,50 +416,47 @@ class SkierPhysics(SkiPhysics):
         self.model.eq_data[self.target_eq, 0] = self.targets
         return self.targets.copy()
 
-    def step(self, n: int = 1):
-        """Advance ``n`` steps: step1 -> compiled program + servo + snow -> step2."""
+    # stepping: SkiPhysics.step with the skier's loop, arguments and Python steps (frozen:
+    # the targets stay at the start pose, plain SkiPhysics steps)
+    def _lead(self) -> float:
+        """The targets are set for the next step, led by the equality constraints' ramp lag
+        2 tc (critically damped, tc = solref[0] = 2 dt): the hinges then track the program
+        without lag. [s]"""
+        m = self.model
+        return m.opt.timestep + 2.0 * m.eq_solref[self.target_eq[0], 0]
+
+    def _step_args(self) -> tuple:
+        """The per-step function's arguments after the target time, as bound views of
+        MjData's fixed buffers (each attribute access makes a new array object)."""
         m, d = self.model, self.data
+        return (d.qpos, d.qvel, m.eq_data, d.qfrc_applied, self.ctrl_index, self.program_vec,
+                self.state, self.leg_params, self.targets, d.xpos, d.xmat, d.xipos, d.cvel,
+                d.subtree_com, self.body_rootid, self.sub_int, self.sub_float, self.ski_start,
+                self.params, self.wrench, self.out, self.scratch, self.body_parentid,
+                self.dof_bodyid, d.cdof, self.spatial, self.snow is not None, self.force_sums)
+
+    def _loop(self):
+        return super()._loop() if self.frozen else get_step_loop()
+
+    def _loop_args(self) -> tuple:
         if self.frozen:
-            return super().step(n)
+            return super()._loop_args()
+        return (self.data.time, self.model.opt.timestep, self._lead()) + self._step_args()
+
+    def _python_steps(self, n: int):
+        """``n`` steps: step1 -> compiled program + servo + snow -> step2."""
+        if self.frozen:
+            return super()._python_steps(n)
+        m, d = self.model, self.data
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
-        f = self._step_fn
-        # targets for the next step, led by the equality constraints' ramp lag 2 tc (critically
-        # damped, tc = solref[0] = 2 dt): the hinges then track the program without lag
-        dt = m.opt.timestep
-        lead = dt + 2.0 * m.eq_solref[self.target_eq[0], 0]
-        args = (self.body_rootid, self.sub_int, self.sub_float, self.ski_start, self.params)
-        use_snow = self.snow is not None
-        eq, qfrc = m.eq_data, d.qfrc_applied
-        ci, pv, st, lp = self.ctrl_index, self.program_vec, self.state, self.leg_params
-        tg = self.targets
-        acc = self.force_sums
-        # MjData's arrays are fixed buffers: bind the views once (each attribute access makes
-        # a new array object)
-        qpos, qvel, xpos, xmat, xipos = d.qpos, d.qvel, d.xpos, d.xmat, d.xipos
-        cvel, subtree_com, xfrc = d.cvel, d.subtree_com, self.wrench
-        parent, dofbody, cdof, spatial = self.body_parentid, self.dof_bodyid, d.cdof, self.spatial
-        bodyroot, sub_int, sub_float, ski_start, params = args
-        out, scratch = self.out, self.scratch
+        f, args = self._step_fn, self._step_args()
+        dt, lead = m.opt.timestep, self._lead()
         t = d.time
-        if not self._stepped and n > 1:         # the first step through the bindings
-            self.step(1)
-            n -= 1
-            t = d.time
-        loop = get_step_loop() if self._stepped and n > 1 else None
-        if loop is not None:
-            loop(n, engine.model_pointer(m), engine.data_pointer(d), t, dt, lead, qpos, qvel,
-                 eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos, cvel, subtree_com, bodyroot,
-                 sub_int, sub_float, ski_start, params, xfrc, out, scratch, parent, dofbody, cdof,
-                 spatial, use_snow, acc)
-            return
         for _ in range(n):
             step1(m, d)
-            f(t + lead, qpos, qvel, eq, qfrc, ci, pv, st, lp, tg, xpos, xmat, xipos, cvel,
-              subtree_com, bodyroot, sub_int, sub_float, ski_start, params, xfrc, out, scratch,
-              parent, dofbody, cdof, spatial, use_snow, acc)
+            f(t + lead, *args)
             step2(m, d)
             t += dt
-        self._stepped = True
 
     # -------------------------------------------------------------- accessors
     def edge_angle(self) -> np.ndarray:
