@@ -389,13 +389,7 @@ class SkiSection(ConfigSection):
                 raise FieldProblem(key, extra[key], f"unknown key for a {form} ski; valid keys: "
                                    + ", ".join(f"ski.{k}" for k in type(self).keys()))
         if self.preset is not None:
-            try:
-                from skisim.data import SKI_PRESETS
-            except ImportError:  # presets not installed yet: checked when the ski is built
-                return self
-            if self.preset not in SKI_PRESETS:
-                raise FieldProblem("preset", self.preset,
-                                   "unknown preset; valid: " + ", ".join(SKI_PRESETS))
+            _check_preset(self.preset, "SKI_PRESETS")
         return self
 
     @property
@@ -505,15 +499,8 @@ class SnowSection(ConfigSection):
 
     @model_validator(mode="after")
     def _known_preset(self):
-        if self.preset is None:
-            return self
-        try:
-            from skisim.data import SNOW_PRESETS
-        except ImportError:  # presets not installed yet: checked when the snow is built
-            return self
-        if self.preset not in SNOW_PRESETS:
-            raise FieldProblem("preset", self.preset,
-                               "unknown preset; valid: " + ", ".join(SNOW_PRESETS))
+        if self.preset is not None:
+            _check_preset(self.preset, "SNOW_PRESETS")
         return self
 
     def resolve(self) -> dict:
@@ -759,6 +746,15 @@ def _preset_construction(name: str) -> dict | None:
     if name not in SKI_PRESETS:
         return None
     return copy.deepcopy(ski_preset_dict(name))
+
+
+def _check_preset(preset: str, registry: str) -> None:
+    """Raise FieldProblem("preset", ...) unless ``preset`` is in ``skisim.data.<registry>``."""
+    from skisim import data
+
+    names = getattr(data, registry)
+    if preset not in names:
+        raise FieldProblem("preset", preset, "unknown preset; valid: " + ", ".join(names))
 
 
 def _problem_from_validation(section: str, exc: ValidationError, model) -> ConfigError:
