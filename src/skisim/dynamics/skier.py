@@ -45,7 +45,7 @@ from ..control import program as prog
 from ..snow import laws
 from ..specs import Ski, Slope, Snow, SpecError
 from ..specs.dynamics import ContactSettings, DynamicsSolver
-from ..specs.skier import EdgeProgram, SequenceScenario, Skier
+from ..specs.skier import EdgeProgram, SequenceScenario, Skier, default_skier_solver
 from . import engine
 from . import kernel as kn
 from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
@@ -59,18 +59,6 @@ SIDES = ("left", "right")
 CARRIER_JOINTS = ("skier_x", "skier_y", "skier_z", "skier_yaw", "skier_pitch", "skier_roll")
 FALL_ANGLE = math.radians(60.0)     # |skier axis from the snow normal - lean| > this: fallen
 AIRBORNE_TIME = 0.3                 # s: both skis off the snow longer than this ends the run
-
-
-def default_skier_solver(**changes) -> DynamicsSolver:
-    """Solver settings of the skier: seed 002's 18 + 1 segments, dt = 3e-4 s.
-
-    dt = 3e-4 s keeps seed 002's runs within 0.5 % of dt = 1e-4 s (the 13 s reference run's five
-    radii; Table 1's 42 cases within 0.6 % of 2e-4 s); much harder or stronger snow needs a
-    smaller step (the explicit shear ramp, ``docs/theory/skier.md``, "Time step")."""
-    base = dict(segments=19, segment_layout="shovel", timestep=3.0e-4, record_interval=0.01,
-                settle_joint_damping_factor=1.0)
-    base.update(changes)
-    return DynamicsSolver(**base)
 
 
 def mounting_xi(ski: Ski, skier: Skier) -> float:

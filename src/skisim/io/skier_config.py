@@ -67,10 +67,9 @@ def specs_from_config(cfg: dict) -> dict:
     ``contact`` (``[contact]``).
     """
     from skisim.api import build_ski, build_snow
-    from skisim.dynamics.skier import default_skier_solver
     from skisim.specs import Slope
     from skisim.specs.dynamics import ContactSettings
-    from skisim.specs.skier import EdgeProgram, SequenceScenario, Skier
+    from skisim.specs.skier import EdgeProgram, SequenceScenario, Skier, default_skier_solver
 
     scenario_cfg = _given(cfg.get("scenario"))
     scenario_keys = {"duration": "duration", "v0": "v0", "first_turn": "first_turn",

@@ -13,9 +13,10 @@ from dataclasses import dataclass
 
 from ._checks import finite as _finite
 from ._checks import positive as _pos
+from .dynamics import DynamicsSolver
 from .ski import SpecError
 
-__all__ = ["Skier", "EdgeProgram", "SequenceScenario"]
+__all__ = ["Skier", "EdgeProgram", "SequenceScenario", "default_skier_solver"]
 
 
 @dataclass(frozen=True)
@@ -243,3 +244,15 @@ class SequenceScenario:
             raise SpecError("scenario.first_turn", self.first_turn, "must be 'left' or 'right'")
         for name in ("stiffness_scale_EI", "stiffness_scale_GJ"):
             object.__setattr__(self, name, _pos(f"scenario.{name}", getattr(self, name)))
+
+
+def default_skier_solver(**changes) -> DynamicsSolver:
+    """Solver settings of the skier: seed 002's 18 + 1 segments, dt = 3e-4 s.
+
+    dt = 3e-4 s keeps seed 002's runs within 0.5 % of dt = 1e-4 s (the 13 s reference run's five
+    radii; Table 1's 42 cases within 0.6 % of 2e-4 s); much harder or stronger snow needs a
+    smaller step (the explicit shear ramp, ``docs/theory/skier.md``, "Time step")."""
+    base = dict(segments=19, segment_layout="shovel", timestep=3.0e-4, record_interval=0.01,
+                settle_joint_damping_factor=1.0)
+    base.update(changes)
+    return DynamicsSolver(**base)
