@@ -1,5 +1,6 @@
 """The vocabulary of skisim: frozen, validated model specifications in SI units."""
 
+from .constants import DEFAULT_SLOPE_INCLINATION, GRAVITY
 from .construction import CamberProfile, Construction, CoreProfile, Layer, Material, PlanForm
 from .dynamics import ContactSettings, DynamicsSolver, Sledge, TurnScenario
 from .load import StaticLoad
@@ -7,6 +8,7 @@ from .ski import Ski, SpecError, circle_through_three_points
 from .snow import Slope, Snow
 
 __all__ = [
+    "DEFAULT_SLOPE_INCLINATION", "GRAVITY",
     "CamberProfile", "Construction", "ContactSettings", "CoreProfile", "DynamicsSolver", "Layer",
     "Material", "PlanForm", "Ski", "Sledge", "Snow", "Slope", "SpecError", "StaticLoad",
     "TurnScenario", "circle_through_three_points",

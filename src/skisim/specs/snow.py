@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 from ._checks import positive as _positive
+from .constants import DEFAULT_SLOPE_INCLINATION
 from .ski import SpecError
 
 
@@ -62,7 +63,7 @@ class Slope:
         Angle of the slope to the horizontal. [rad]
     """
 
-    inclination: float = math.radians(15.0)
+    inclination: float = DEFAULT_SLOPE_INCLINATION
 
     def __post_init__(self):
         a = float(self.inclination)
