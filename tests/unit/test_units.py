@@ -1,10 +1,14 @@
 """Unit strings at the config boundary (skisim.io.units)."""
 
 import math
+import subprocess
+import sys
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from skisim.io.units import UnitError, parse_unit, to_si
+from skisim.io.units import DIMENSIONS, UnitError, parse_unit, to_si
 
 
 @pytest.mark.parametrize(
@@ -66,6 +70,133 @@ def test_wrong_dimension_is_named(text, dimension, words):
 def test_unreadable_strings_fail(text):
     with pytest.raises(UnitError):
         to_si(text, "force")
+
+
+# Every unit string the README shows, with the SI value the hand-written table gave before pint
+# (so pint's meanings of the symbols are checked: t = tonne, h = hour, min = minute, in = inch).
+README_STRINGS = [
+    ("2 kN", "force", 2000.0),
+    ("55 N m", "moment", 55.0),
+    ("58 deg", "angle", 58 * math.pi / 180),
+    ("0.01 N/mm^3", "foundation_stiffness", 1e7),
+    ("1.5e7 N/m^3", "foundation_stiffness", 1.5e7),
+    ("0.025 MPa", "pressure", 25e3),
+    ("250 kPa", "pressure", 250e3),
+    ("170 cm", "length", 1.7),
+    ("67 mm", "length", 0.067),
+    ("420 N m^2", "bending_stiffness", 420.0),
+    ("1.2 kg/m", "mass_per_length", 1.2),
+    ("36 km/h", "speed", 10.0),
+    ("3 N*m^2", "bending_stiffness", 3.0),
+    ("0.01 N/mm**3", "foundation_stiffness", 1e7),
+    ("58 °", "angle", 58 * math.pi / 180),
+    ("58°", "angle", 58 * math.pi / 180),
+    ("7 %", "dimensionless", 0.07),
+    ("2 kgf", "force", 2 * 9.80665),
+    ("5 mrad", "angle", 5e-3),
+    ("40 um", "length", 40e-6),
+    ("40 µm", "length", 40e-6),
+    ("3 us", "time", 3e-6),
+    ("2 t", "mass", 2000.0),
+    ("2 h", "time", 7200.0),
+    ("2 min", "time", 120.0),
+    ("2 in", "length", 0.0508),
+    ("2 ft", "length", 0.6096),
+    ("3 g", "mass", 3e-3),
+    ("3 mg", "mass", 3e-6),
+    ("2 ms", "time", 2e-3),
+    ("2 mN", "force", 2e-3),
+    ("2 MN", "force", 2e6),
+    ("2 hPa", "pressure", 200.0),
+    ("2 GPa", "pressure", 2e9),
+    ("2 bar", "pressure", 2e5),
+    ("2 kJ", "moment", 2000.0),
+    ("2 dm", "length", 0.2),
+    ("5 Hz", "frequency", 5.0),
+    ("2 1/s", "frequency", 2.0),
+    ("30 degrees", "angle", math.radians(30)),
+    ("1 degree", "angle", math.radians(1)),
+    ("2 rad/s", "angular_speed", 2.0),
+    ("300 N m/rad", "stiffness_rotational", 300.0),
+    ("20 N·m", "moment", 20.0),
+    ("2 N/(m s)", "damping_rotational", None),  # N/(m s) is not N m s: checked below
+    ("2 kg m^-1", "mass_per_length", 2.0),
+    ("2 N/m/s", "line_load", None),
+]
+
+
+@pytest.mark.parametrize(("text", "dimension", "expected"), README_STRINGS)
+def test_readme_unit_strings_have_their_si_values(text, dimension, expected):
+    if expected is None:  # pint's left-to-right division: these are not of this dimension
+        with pytest.raises(UnitError, match="wrong unit"):
+            to_si(text, dimension)
+    else:
+        assert to_si(text, dimension) == pytest.approx(expected, rel=1e-14)
+
+
+def test_division_is_left_to_right_as_in_pint():
+    assert to_si("3 N/m/m", "pressure") == 3.0  # N m^-2 (before pint: an error)
+    factor, dim = parse_unit("N/(m s)")
+    assert dim == (1, 0, -3, 0) and factor == 1.0
+
+
+@pytest.mark.parametrize("text", [
+    "2 kN/", "2 kN kN/", "2 N m/", "2 N m /", "2 kN*", "2 * kN", "2 / kN", "2 kN//m", "2 kN**",
+    "2 kN^", "2 m^^2", "2 (kN", "2 kN)", "2 ()", "2 kN/()", "2 kN ^2 ^3", "2 m²²",
+])
+def test_dangling_operators_are_errors(text):
+    # "2 kN/" was read as 2000 N before (issue #11.5): an operator with nothing on one side
+    with pytest.raises(UnitError):
+        to_si(text, "force")
+
+
+@pytest.mark.parametrize("text", [
+    "kN", "2 2 kN", "2 1 kN", "nan kN", "NaN N", "inf N", "-inf N", "infinity N", "1e400 N",
+    "", "  ", "2 kN kN", "2 furlong", "2 psi", "2.5.3 N", "2 m2", "2 °C", "2 N m^1.5",
+])
+def test_bad_strings_are_unit_errors(text):
+    with pytest.raises(UnitError):
+        to_si(text, "force")
+
+
+def test_float_range_is_checked():
+    with pytest.raises(UnitError, match="float range"):
+        to_si("1e300 GPa", "pressure")
+    with pytest.raises(UnitError, match="float range"):
+        to_si(10**400, "force")
+
+
+@settings(max_examples=400, deadline=None)
+@given(text=st.text(alphabet=st.characters(codec="utf-8", categories=("L", "N", "P", "S", "Zs")),
+                    max_size=24),
+       dimension=st.sampled_from(sorted(DIMENSIONS)))
+def test_fuzz_random_strings_give_a_float_or_a_unit_error(text, dimension):
+    try:
+        value = to_si(text, dimension)
+    except UnitError:
+        return
+    assert isinstance(value, float) and math.isfinite(value)
+
+
+@settings(max_examples=300, deadline=None)
+@given(number=st.floats(allow_nan=False, allow_infinity=False, width=32),
+       unit=st.lists(st.sampled_from(["N", "kN", "m", "mm", "s", "kg", "deg", "rad", "Pa", "%",
+                                      "*", "/", "^2", "**-1", "(", ")", " ", "²", "1"]),
+                     max_size=8),
+       dimension=st.sampled_from(sorted(DIMENSIONS)))
+def test_fuzz_unit_expressions_give_a_float_or_a_unit_error(number, unit, dimension):
+    try:
+        value = to_si(f"{number!r} {''.join(unit)}", dimension)
+    except UnitError:
+        return
+    assert isinstance(value, float) and math.isfinite(value)
+
+
+def test_registry_is_built_on_the_first_unit_string_only():
+    code = ("import sys, skisim.io.units as u; u.to_si(2.0, 'force'); "
+            "assert 'pint' not in sys.modules; u.to_si('2 kN', 'force'); "
+            "assert 'pint' in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True)
 
 
 def test_parse_unit_dimensions():

@@ -5,20 +5,32 @@ write a quantity either as a plain number, which is taken to be in SI units alre
 angles), or as a string "<number> <unit expression>", converted here once, with a check that the
 unit has the dimension the field expects.
 
-Unit expressions are products and quotients of unit symbols with optional integer exponents:
-``"N/mm^3"``, ``"N m"``, ``"N*m^2"``, ``"kg m^-1"``, ``"km/h"``, ``"N/mm**3"``. Only the first
-``/`` divides: everything after it is in the denominator (``"N/m/s"`` is not accepted).
+Grammar
+-------
+The unit expression is read by `pint <https://pint.readthedocs.io>`_ with its grammar: symbols
+multiply when separated by spaces, ``*`` or ``·``; ``/`` divides, left to right (``"N/m/s"`` is
+N m^-1 s^-1); powers are ``^``, ``**`` or the superscripts ``²`` ``³`` (``"N/mm^3"``,
+``"N*m**2"``, ``"kg m^-1"``, ``"0.6 m²"``); parentheses group (``"N/(m s)"``). skisim is stricter
+than pint about the form of the string: exactly one finite number, first, then the unit; an
+operator that has nothing on one side (``"2 kN/"``, ``"2 N m/"``, ``"2 * kN"``), a second number
+(``"2 2 kN"``), NaN, infinity or a number beyond the float range are errors, never silently read.
 
-Symbols (with their SI factor): length m, mm, cm, dm, km, um, µm, in, ft; mass kg, g, mg, t;
-time s, ms, us, min, h; force N, mN, kN, MN, kgf; pressure Pa, hPa, kPa, MPa, GPa, bar;
-energy J, kJ; angle rad, mrad, deg (also ° and "degree(s)"); frequency Hz; "1" (dimensionless).
+Units
+-----
+A small pint registry defined below (built on first use, not at import: pint and its registry
+cost about a second of start-up on a slow machine): the SI prefixes u/µ (micro), m, c, d, h, k,
+M, G on every unit, and length m, in, ft; mass g (so kg, mg), t (tonne); time s, min, h (hour);
+force N, kgf; pressure Pa, bar; energy J; angle rad, deg (also ``°``, "degree(s)"); frequency
+Hz; ``%`` and ``1`` (dimensionless). pint accepts plurals and long names ("degrees", "meters",
+"kilonewton"). Angle is a dimension of its own here (pint's default registry makes the radian
+dimensionless), so "58 deg" is not a length and "2 m" is not an angle.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import re
-from dataclasses import dataclass
 
 __all__ = [
     "DIMENSIONS",
@@ -33,46 +45,19 @@ __all__ = [
 # length given "58 deg" (or an angle given "2 m") is caught.
 Dimension = tuple[int, int, int, int]
 
-_M, _L, _T, _A = (1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1)
 _NONE: Dimension = (0, 0, 0, 0)
-_FORCE: Dimension = (1, 1, -2, 0)
-_PRESSURE: Dimension = (1, -1, -2, 0)
-_ENERGY: Dimension = (1, 2, -2, 0)
 
-_SYMBOLS: dict[str, tuple[float, Dimension]] = {
-    # length
-    "m": (1.0, _L), "mm": (1e-3, _L), "cm": (1e-2, _L), "dm": (1e-1, _L), "km": (1e3, _L),
-    "um": (1e-6, _L), "µm": (1e-6, _L), "in": (0.0254, _L), "ft": (0.3048, _L),
-    # mass
-    "kg": (1.0, _M), "g": (1e-3, _M), "mg": (1e-6, _M), "t": (1e3, _M),
-    # time
-    "s": (1.0, _T), "ms": (1e-3, _T), "us": (1e-6, _T), "min": (60.0, _T), "h": (3600.0, _T),
-    # force
-    "N": (1.0, _FORCE), "mN": (1e-3, _FORCE), "kN": (1e3, _FORCE), "MN": (1e6, _FORCE),
-    "kgf": (9.80665, _FORCE),
-    # pressure
-    "Pa": (1.0, _PRESSURE), "hPa": (1e2, _PRESSURE), "kPa": (1e3, _PRESSURE),
-    "MPa": (1e6, _PRESSURE), "GPa": (1e9, _PRESSURE), "bar": (1e5, _PRESSURE),
-    # energy
-    "J": (1.0, _ENERGY), "kJ": (1e3, _ENERGY),
-    # angle
-    "rad": (1.0, _A), "mrad": (1e-3, _A), "deg": (math.pi / 180, _A), "°": (math.pi / 180, _A),
-    "degree": (math.pi / 180, _A), "degrees": (math.pi / 180, _A),
-    # frequency, dimensionless
-    "Hz": (1.0, (0, 0, -1, 0)), "1": (1.0, _NONE), "%": (1e-2, _NONE),
-}
-
-#: Named dimensions used by config fields, with a human name and the SI unit for messages.
+#: Named dimensions used by config fields, with the SI unit for messages.
 DIMENSIONS: dict[str, tuple[Dimension, str]] = {
     "dimensionless": (_NONE, "1"),
-    "length": (_L, "m"),
+    "length": ((0, 1, 0, 0), "m"),
     "area": ((0, 2, 0, 0), "m^2"),
-    "mass": (_M, "kg"),
-    "time": (_T, "s"),
-    "angle": (_A, "rad"),
-    "force": (_FORCE, "N"),
-    "moment": (_ENERGY, "N m"),
-    "pressure": (_PRESSURE, "Pa"),
+    "mass": ((1, 0, 0, 0), "kg"),
+    "time": ((0, 0, 1, 0), "s"),
+    "angle": ((0, 0, 0, 1), "rad"),
+    "force": ((1, 1, -2, 0), "N"),
+    "moment": ((1, 2, -2, 0), "N m"),
+    "pressure": ((1, -1, -2, 0), "Pa"),
     "foundation_stiffness": ((1, -2, -2, 0), "N/m^3"),
     "bending_stiffness": ((1, 3, -2, 0), "N m^2"),
     "mass_per_length": ((1, -1, 0, 0), "kg/m"),
@@ -88,19 +73,180 @@ DIMENSIONS: dict[str, tuple[Dimension, str]] = {
     "frequency": ((0, 0, -1, 0), "Hz"),
 }
 
-_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?inf|nan)\s*(.*?)\s*$",
-                     re.IGNORECASE)
-_FACTOR = re.compile(r"^(.+?)(?:(?:\^|\*\*)([-+]?\d+)|([²³]))?$")
+#: skisim's pint registry, in pint's definition syntax. Base units: kilogram, meter, second,
+#: radian (a dimension of its own). Each factor is exact as written (degree: pi/180).
+_DEFINITIONS = """
+micro- = 1e-6 = µ- = μ- = u-
+milli- = 1e-3 = m-
+centi- = 1e-2 = c-
+deci- = 1e-1 = d-
+hecto- = 1e2 = h-
+kilo- = 1e3 = k-
+mega- = 1e6 = M-
+giga- = 1e9 = G-
+meter = [length] = m = metre
+second = [time] = s = sec
+kilogram = [mass] = kg
+radian = [angle] = rad
+gram = 1e-3 * kilogram = g
+tonne = 1e3 * kilogram = t
+inch = 0.0254 * meter = in
+foot = 0.3048 * meter = ft
+minute = 60 * second = min
+hour = 3600 * second = h
+degree = 0.017453292519943295 * radian = deg = °
+percent = 0.01 = %
+newton = kilogram * meter / second ** 2 = N
+kilogram_force = 9.80665 * newton = kgf
+pascal = newton / meter ** 2 = Pa
+bar = 1e5 * pascal
+joule = newton * meter = J
+hertz = 1 / second = Hz
+"""
+
+_BASE_DIMENSIONS = ("[mass]", "[length]", "[time]", "[angle]")
+
+_NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+_NOT_FINITE = re.compile(r"^\s*[-+]?(?:inf(?:inity)?|nan)\b", re.IGNORECASE)
+_TOKEN = re.compile(r"\s*(?:(?P<name>[^\W\d]+|[°%µμ]+[^\W\d]*)|(?P<power>\^|\*\*)"
+                    r"|(?P<op>[*/·])|(?P<open>\()|(?P<close>\))|(?P<number>[-+]?\d+(?:\.\d+)?)"
+                    r"|(?P<superscript>[²³]))")
 
 
 class UnitError(ValueError):
     """A unit string that cannot be read, or has the wrong dimension (message = the reason)."""
 
 
-@dataclass(frozen=True)
-class _Unit:
-    factor: float
-    dimension: Dimension
+@functools.cache
+def _registry():
+    """skisim's pint UnitRegistry, built once per process on the first unit string."""
+    import pint
+
+    registry = pint.UnitRegistry(None, cache_folder=None)
+    for line in _DEFINITIONS.strip().splitlines():
+        registry.define(line)
+    return registry
+
+
+def _check_form(text: str) -> None:
+    """Reject what pint would read leniently: dangling operators, stray numbers, bad groups."""
+    position, depth = 0, 0
+    expect_operand, can_power, first = True, False, True
+    while position < len(text):
+        match = _TOKEN.match(text, position)
+        if match is None or match.end() == position:
+            raise UnitError(f"cannot read unit {text!r} at {text[position:].strip()!r}")
+        position, kind, token = match.end(), match.lastgroup, match.group(match.lastgroup)
+        if kind == "number" and first and token == "1":  # "1" alone or in "1/s"
+            following = _TOKEN.match(text, position)
+            if following is not None and following.group("op") != "/":
+                raise UnitError(f"unit {text!r}: unexpected number {token!r} (give one "
+                                "number, then the unit)")
+            expect_operand, can_power = False, False
+        elif kind == "name":
+            expect_operand, can_power = False, True
+        elif kind == "open":
+            depth, expect_operand, can_power = depth + 1, True, False
+        elif kind == "close":
+            if expect_operand or depth == 0:
+                raise UnitError(f"unit {text!r}: unbalanced or empty parentheses")
+            depth, can_power = depth - 1, True
+        elif kind in ("power", "superscript"):
+            if not can_power:
+                raise UnitError(f"unit {text!r}: {token!r} must follow a unit symbol")
+            if kind == "power":
+                exponent = _TOKEN.match(text, position)
+                if exponent is None or exponent.lastgroup != "number":
+                    raise UnitError(f"unit {text!r}: {token!r} must be followed by a number")
+                position = exponent.end()
+            can_power = False
+        elif kind == "op":
+            if expect_operand:
+                raise UnitError(f"unit {text!r}: {token!r} has no unit before it")
+            expect_operand, can_power = True, False
+        else:
+            raise UnitError(f"unit {text!r}: unexpected number {token!r} (give one number, "
+                            "then the unit)")
+        first = False
+    if expect_operand and not first:
+        raise UnitError(f"unit {text!r} ends with an operator: nothing follows it")
+    if depth:
+        raise UnitError(f"unit {text!r}: unbalanced parentheses")
+
+
+def _dimension_of(dimensionality) -> Dimension:
+    exponents = dict(dimensionality)
+    out = []
+    for name in _BASE_DIMENSIONS:
+        e = exponents.pop(name, 0)
+        if e != int(e):
+            raise UnitError(f"non-integer power of {name} in the unit")
+        out.append(int(e))
+    if exponents:
+        raise UnitError(f"unsupported dimension {', '.join(exponents)}")
+    return tuple(out)
+
+
+@functools.lru_cache(maxsize=256)
+def parse_unit(text: str) -> tuple[float, Dimension]:
+    """SI factor and dimension of a unit expression such as ``"N/mm^3"``.
+
+    Parameters
+    ----------
+    text : str
+        Unit expression (see the module docstring); empty means dimensionless.
+
+    Returns
+    -------
+    factor : float
+        Multiply a value in this unit by ``factor`` to get SI. [-]
+    dimension : tuple of int
+        Exponents of (mass, length, time, angle).
+
+    Raises
+    ------
+    UnitError
+        For anything pint cannot read or that breaks the stricter form rules.
+    """
+    text = text.strip()
+    if not text:
+        return 1.0, _NONE
+    _check_form(text)
+    registry = _registry()
+    try:
+        units = registry.parse_units(text.replace("·", "*"))
+        dimension = _dimension_of(units.dimensionality)
+        factor = float(registry.Quantity(1.0, units).to_base_units().magnitude)
+    except UnitError:
+        raise
+    except Exception as exc:  # pint raises many types (UndefinedUnitError, syntax, ...)
+        names = getattr(exc, "unit_names", None)
+        if names:
+            raise UnitError(f"unknown unit {', '.join(map(repr, names))}") from None
+        raise UnitError(f"cannot read unit {text!r} ({type(exc).__name__}: {exc})") from None
+    if not math.isfinite(factor) or factor == 0.0:
+        raise UnitError(f"unit {text!r} has a factor out of the float range")
+    return factor, dimension
+
+
+def parse_quantity(text: str) -> tuple[float, float, Dimension]:
+    """Split ``"2 kN"`` into (2.0, 1000.0, force dimension).
+
+    Raises
+    ------
+    UnitError
+        Unless ``text`` is one finite number followed by a readable unit expression.
+    """
+    if _NOT_FINITE.match(text):
+        raise UnitError(f"{text!r}: the number must be finite (not NaN or infinity)")
+    match = _NUMBER.match(text)
+    if not match:
+        raise UnitError(f"cannot read {text!r} as '<number> <unit>' (e.g. \"2 kN\")")
+    number = float(match.group(1))
+    if not math.isfinite(number):
+        raise UnitError(f"{text!r}: the number is beyond the float range")
+    factor, dim = parse_unit(match.group(2))
+    return number, factor, dim
 
 
 def _dimension_text(dim: Dimension) -> str:
@@ -112,59 +258,6 @@ def _dimension_text(dim: Dimension) -> str:
         if e:
             parts.append(sym if e == 1 else f"{sym}^{e}")
     return " ".join(parts) or "dimensionless"
-
-
-def _parse_product(text: str, sign: int) -> _Unit:
-    factor, dim = 1.0, [0, 0, 0, 0]
-    tokens = [t for t in re.split(r"[\s*·]+", text.replace("**", "^")) if t]
-    for token in tokens:
-        match = _FACTOR.match(token)
-        symbol, exponent, superscript = match.group(1), match.group(2), match.group(3)
-        power = int(exponent) if exponent else {"²": 2, "³": 3}.get(superscript, 1)
-        if symbol not in _SYMBOLS:
-            raise UnitError(f"unknown unit {symbol!r}")
-        f, d = _SYMBOLS[symbol]
-        factor *= f ** (power * sign)
-        for i in range(4):
-            dim[i] += d[i] * power * sign
-    return _Unit(factor, tuple(dim))
-
-
-def parse_unit(text: str) -> tuple[float, Dimension]:
-    """SI factor and dimension of a unit expression such as ``"N/mm^3"``.
-
-    Parameters
-    ----------
-    text : str
-        Unit expression (see the module docstring).
-
-    Returns
-    -------
-    factor : float
-        Multiply a value in this unit by ``factor`` to get SI. [-]
-    dimension : tuple of int
-        Exponents of (mass, length, time, angle).
-    """
-    text = text.strip()
-    if not text:
-        return 1.0, _NONE
-    if text.count("/") > 1:
-        raise UnitError(f"unit {text!r}: use at most one '/' (write N/m^3, not N/m/m/m)")
-    num, _, den = text.partition("/")
-    top = _parse_product(num, +1) if num.strip() and num.strip() != "1" else _Unit(1.0, _NONE)
-    bottom = _parse_product(den, -1) if den.strip() else _Unit(1.0, _NONE)
-    dim = tuple(a + b for a, b in zip(top.dimension, bottom.dimension, strict=True))
-    return top.factor * bottom.factor, dim
-
-
-def parse_quantity(text: str) -> tuple[float, float, Dimension]:
-    """Split ``"2 kN"`` into (2.0, 1000.0, force dimension)."""
-    match = _NUMBER.match(text)
-    if not match:
-        raise UnitError(f"cannot read {text!r} as '<number> <unit>' (e.g. \"2 kN\")")
-    number = float(match.group(1))
-    factor, dim = parse_unit(match.group(2))
-    return number, factor, dim
 
 
 def to_si(value, dimension: str):
@@ -192,7 +285,10 @@ def to_si(value, dimension: str):
     if isinstance(value, bool):
         raise UnitError("expected a number, got a boolean")
     if isinstance(value, int | float):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:
+            raise UnitError(f"{value} is beyond the float range") from None
     if not isinstance(value, str):
         raise UnitError(f"expected a number or a string like \"1.5 {si}\", "
                         f"got {type(value).__name__}")
@@ -200,5 +296,8 @@ def to_si(value, dimension: str):
     if dim != expected:
         raise UnitError(
             f"wrong unit: expected {_dimension_text(expected)}, got {_dimension_text(dim)}")
+    si_value = number * factor
+    if not math.isfinite(si_value):
+        raise UnitError(f"{value!r} is beyond the float range in SI units")
     # round away the binary noise of the factors ("0.01 N/mm^3" -> 1e7, not 9999999.999999998)
-    return float(f"{number * factor:.15g}")
+    return float(f"{si_value:.15g}")
