@@ -22,7 +22,7 @@ _LAZY = {
     "SpecError": "skisim.specs",
     "solve_pressure": "skisim.statics",
     "PressureSolver": "skisim.statics",
-    "ski_preset": "skisim.data",
+    "ski_preset": "skisim.construction",
     "simulate_turn": "skisim.dynamics",
     "turn_summary": "skisim.analysis",
     "snow_preset": "skisim.data",

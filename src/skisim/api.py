@@ -116,7 +116,7 @@ def _ski_from_json(section_json: str):
     scale_ei = section.get("stiffness_scale", 1.0) * section.get("EI_scale", 1.0)
     scale_gj = section.get("stiffness_scale", 1.0) * section.get("GJ_scale", 1.0)
     if "preset" in section:
-        from skisim.data import ski_preset
+        from skisim.construction import ski_preset
 
         ski = ski_preset(section["preset"])
     elif "table" in section:
@@ -126,11 +126,12 @@ def _ski_from_json(section_json: str):
                   **section["table"])
     else:
         from skisim.construction import build_ski as build_from_construction
-        from skisim.construction import construction_from_dict
+        from skisim.construction import construction_from_dict, packaged_materials
 
         own = ("stiffness_scale", "EI_scale", "GJ_scale")
         construction = {k: v for k, v in section.items() if k not in own}
-        ski = build_from_construction(construction_from_dict(construction))
+        ski = build_from_construction(construction_from_dict(construction,
+                                                             materials=packaged_materials()))
     if "name" in section and ski.name != section["name"]:
         ski = ski.replace(name=section["name"])
     if (scale_ei, scale_gj) != (1.0, 1.0):

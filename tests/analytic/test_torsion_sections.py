@@ -122,8 +122,7 @@ def test_series_is_symmetric_in_the_stacking_order_and_linear_in_g():
 
 def test_fd_full_ski_section_converges_at_second_order():
     """Edges and sidewalls create material corners; the scheme keeps (nearly) second order."""
-    from skisim.construction import section_grid
-    from skisim.data import ski_preset_construction
+    from skisim.construction import section_grid, ski_preset_construction
 
     c = ski_preset_construction("xt165")
     grid = section_grid(c, [0.067], [0.0095])
@@ -138,8 +137,8 @@ def test_fd_full_ski_section_converges_at_second_order():
 def test_insert_factor_is_one_when_inserts_match_their_layer():
     from dataclasses import replace
 
+    from skisim.construction import ski_preset_construction
     from skisim.construction.build import insert_factor
-    from skisim.data import ski_preset_construction
 
     c = ski_preset_construction("xt165")
     same = tuple(replace(layer, side_material=layer.material) if layer.side_material else layer

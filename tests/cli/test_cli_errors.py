@@ -38,11 +38,11 @@ def assert_clean_error(status, out, err, *words):
         # NaN
         (["snow.k=nan"], ["snow.k = nan", "NaN"]),
         (["load.Fz=nan"], ["load.Fz = nan", "NaN"]),
-        # edge angle outside [0, 90) deg
-        (['load.edge_angle="90 deg"'], ["load.edge_angle = '90 deg'", "[0, 90) deg"]),
-        (['load.edge_angle="-5 deg"'], ["load.edge_angle", "[0, 90) deg"]),
-        (["load.edge_angle=58"], ["load.edge_angle = 58", "[0, 90) deg", "radians"]),
-        (["load.edge_angle_deg=95"], ["load.edge_angle", "[0, 90) deg", "95 deg"]),
+        # edge angle outside (-90, 90) deg (negative: the other edge)
+        (['load.edge_angle="90 deg"'], ["load.edge_angle = '90 deg'", "(-90, 90) deg"]),
+        (['load.edge_angle="-90 deg"'], ["load.edge_angle", "(-90, 90) deg"]),
+        (["load.edge_angle=58"], ["load.edge_angle = 58", "(-90, 90) deg", "radians"]),
+        (["load.edge_angle_deg=95"], ["load.edge_angle", "(-90, 90) deg", "95 deg"]),
         # unknown preset
         (["ski.preset=nosuch"], ["ski.preset = 'nosuch'", "unknown preset", "xt165"]),
         (["snow.preset=slush"], ["snow.preset = 'slush'", "unknown preset", "hard"]),
@@ -146,8 +146,9 @@ def test_real_process_exit_status_and_single_line(tmp_path):
     assert proc.returncode == 2
     assert proc.stdout == ""
     assert proc.stderr.strip().splitlines() == [
-        "error: load.edge_angle = '95 deg': must lie in [0, 90) deg, got 95 deg (a plain number "
-        "is radians: write e.g. \"58 deg\", or a plain number of degrees under the key + _deg)"]
+        "error: load.edge_angle = '95 deg': must lie in (-90, 90) deg (negative: the other edge),"
+        " got 95 deg (a plain number is radians: write e.g. \"58 deg\", or a plain number of"
+        " degrees under the key + _deg)"]
 
 
 def test_solver_failure_is_status_1_with_one_line(cli, monkeypatch):

@@ -3,7 +3,7 @@
 import math
 
 from skisim.analysis.sequence import segment_turns, turn_metrics
-from skisim.data import ski_preset
+from skisim.construction import ski_preset
 from skisim.dynamics.skier import default_skier_solver, simulate_sequence
 from skisim.specs import Snow
 from skisim.specs.skier import SequenceScenario

@@ -12,10 +12,10 @@ from skisim.construction import (
     sidecut_depth,
     sidecut_radius,
     sidecut_sagitta,
+    ski_preset_construction,
     stations,
     width,
 )
-from skisim.data import ski_preset_construction
 from skisim.specs.construction import CamberProfile, CoreProfile, PlanForm
 
 

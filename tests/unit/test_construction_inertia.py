@@ -5,8 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from skisim.construction import build_ski, ski_inertia, ski_summary
-from skisim.data import ski_preset
+from skisim.construction import build_ski, ski_inertia, ski_preset, ski_summary
 from skisim.specs import Ski
 from skisim.specs.construction import (
     CamberProfile,

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from skisim.construction import section_grid, section_properties
-from skisim.data import material, ski_preset_construction
+from skisim.construction import section_grid, section_properties, ski_preset_construction
+from skisim.data import material
 from skisim.specs.construction import (
     CamberProfile,
     Construction,

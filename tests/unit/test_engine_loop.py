@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from skisim.data import ski_preset
+from skisim.construction import ski_preset
 from skisim.dynamics import engine
 from skisim.dynamics import kernel as kn
 from skisim.dynamics import skier as skier_module

@@ -3,7 +3,7 @@
 import numpy as np
 import xarray as xr
 
-from skisim.data import ski_preset
+from skisim.construction import ski_preset
 from skisim.plots.sequence import plot_edge_program, plot_stiffness_variants, plot_trajectories
 
 

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from skisim.data import ski_preset
+from skisim.construction import ski_preset
 from skisim.dynamics.skier import CARRIER_JOINTS, SkierPhysics, build_skier, default_skier_solver
 from skisim.specs.dynamics import ContactSettings
 from skisim.specs.skier import EdgeProgram, Skier

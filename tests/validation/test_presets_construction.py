@@ -12,11 +12,13 @@ from skisim.construction import (
     section_grid,
     sidecut_radius,
     sidecut_sagitta,
+    ski_preset,
+    ski_preset_construction,
     ski_summary,
     width,
 )
 from skisim.construction.profiles import core_thickness
-from skisim.data import SKI_PRESETS, ski_preset, ski_preset_construction
+from skisim.data import SKI_PRESETS
 from skisim.specs import SpecError
 
 

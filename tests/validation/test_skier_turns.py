@@ -7,7 +7,7 @@ import pytest
 
 from skisim.analysis.sequence import segment_turns, sequence_summary, turn_metrics, turn_radius_fit
 from skisim.analysis.turn import howe_radius, howe_radius_of_depth_profile
-from skisim.data import ski_preset
+from skisim.construction import ski_preset
 from skisim.dynamics.skier import default_skier_solver, simulate_sequence
 from skisim.specs import Snow
 from skisim.specs.dynamics import ContactSettings

@@ -2,8 +2,10 @@
 
 Pure functions on numpy/scipy. The main entry points:
 
-- :func:`construction_from_dict` - validate the construction form of the ``[ski]`` config
-  section into a :class:`~skisim.specs.construction.Construction`;
+- :func:`construction_from_dict` - map a validated construction form of the ``[ski]`` config
+  section onto a :class:`~skisim.specs.construction.Construction` (named materials from the
+  mapping passed in, e.g. :func:`packaged_materials`);
+- :func:`ski_preset`, :func:`ski_preset_construction` - the packaged presets (cached);
 - :func:`build_ski` - Construction -> :class:`~skisim.specs.Ski` tables;
 - :func:`ski_summary` - plain-number summary of any Ski;
 - :func:`ski_inertia` - mass, centre of gravity and inertia tensor of any Ski.
@@ -22,6 +24,7 @@ from .planform import (
     sidecut_sagitta,
     width,
 )
+from .presets import packaged_materials, ski_preset, ski_preset_construction
 from .profiles import camber_height, core_thickness
 from .schema import construction_from_dict
 from .section import SectionGrid, central_column_levels, section_grid, section_properties
@@ -43,6 +46,7 @@ __all__ = [
     "core_thickness",
     "half_width",
     "layered_rectangle_gj",
+    "packaged_materials",
     "prandtl_fd_gj",
     "saint_venant_rectangle_gj",
     "section_grid",
@@ -53,6 +57,8 @@ __all__ = [
     "sidecut_radius",
     "sidecut_sagitta",
     "ski_inertia",
+    "ski_preset",
+    "ski_preset_construction",
     "ski_summary",
     "stations",
     "thin_strip_gj",

@@ -1,4 +1,4 @@
-"""Validation of the construction form of the ``[ski]`` config section (plain dict -> spec).
+"""The construction form of the ``[ski]`` config section: a validated SI dict -> the specs.
 
 Schema (all values SI, already converted from unit strings by the config layer)::
 
@@ -44,12 +44,17 @@ Schema (all values SI, already converted from unit strings by the config layer):
     rho = 2810.0                         #     `material`
     thickness = 0.0008
 
-Errors are :class:`~skisim.specs.SpecError` with dotted names under ``prefix`` ("ski"), e.g.
-``ski.layers[3].E``; unknown keys are reported with the valid ones.
+The dict is validated at the io boundary (:class:`skisim.io.ski_section.ConstructionSection`:
+unknown and missing keys, unit strings, types, material names); this module only maps it onto the
+specs, whose own checks (positive, ordered, exactly one core layer, contact widths or the sidecut
+radius, ...) raise :class:`~skisim.specs.SpecError` with dotted names under ``prefix`` ("ski"),
+e.g. ``ski.layers[3].E``. Named materials are looked up in the ``materials`` mapping passed in
+(:func:`skisim.construction.packaged_materials` for the packaged table).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 
 from skisim.specs.construction import (
@@ -62,78 +67,48 @@ from skisim.specs.construction import (
 )
 from skisim.specs.ski import SpecError
 
-PLANFORM_KEYS = ("length", "tail_contact_xi", "waist_xi", "shovel_contact_xi", "tail_end_width",
-                 "waist_width", "tip_end_width", "tail_contact_width", "shovel_contact_width",
-                 "sidecut_radius")
-PLANFORM_REQUIRED = PLANFORM_KEYS[:7]
-CORE_KEYS = ("plateau_thickness", "plateau_start_xi", "plateau_end_xi", "tail_thickness",
-             "tail_xi", "shovel_thickness", "shovel_xi")
-CAMBER_KEYS = ("camber_height", "shovel_rise", "tail_rise")
-MATERIAL_KEYS = ("E", "G", "rho", "name")
-LAYER_KEYS = ("material", "thickness", "side_material", "side_width", "side_height", *MATERIAL_KEYS)
-TOP_KEYS = ("name", "provenance", "planform", "core", "camber", "layers")
+__all__ = ["construction_from_dict"]
 
 
-def _check_keys(field: str, d, valid, required=()) -> None:
-    if not isinstance(d, Mapping):
-        raise SpecError(field, d, "must be a table (dict)")
-    for key in d:
-        if key not in valid:
-            raise SpecError(f"{field}.{key}", d[key],
-                            f"unknown key; valid: {', '.join(valid)}")
-    for key in required:
-        if key not in d:
-            raise SpecError(f"{field}.{key}", None, "is required")
-
-
-def _material(field: str, spec) -> Material:
-    """A named packaged material, or a custom {E, G, rho[, name]} table."""
-    from skisim.data import MATERIALS, material
-
+def _material(field: str, spec, materials: Mapping[str, Material] | None) -> Material:
+    """A named material of ``materials``, or a custom {E, G, rho[, name]} table."""
     if isinstance(spec, str):
-        if spec not in MATERIALS:
-            raise SpecError(field, spec, f"unknown material; valid: {', '.join(MATERIALS)}")
-        mat = material(spec)
-        return Material(E=mat.E, G=mat.G, rho=mat.rho, name=mat.name, field=field)
-    _check_keys(field, spec, MATERIAL_KEYS, required=("E", "G", "rho"))
+        if materials is None or spec not in materials:
+            valid = ", ".join(materials) if materials else "none (no materials table given)"
+            raise SpecError(field, spec, f"unknown material; valid: {valid}")
+        return dataclasses.replace(materials[spec], field=field)
     return Material(E=spec["E"], G=spec["G"], rho=spec["rho"],
                     name=str(spec.get("name", "custom")), field=field)
 
 
-def _layer(field: str, d) -> Layer:
-    _check_keys(field, d, LAYER_KEYS, required=("thickness",))
-    custom = [k for k in ("E", "G", "rho") if k in d]
+def _layer(field: str, d: Mapping, materials: Mapping[str, Material] | None) -> Layer:
     if "material" in d:
-        if custom:
-            raise SpecError(f"{field}.{custom[0]}", d[custom[0]],
-                            "give either material or custom E, G, rho, not both")
-        mat = _material(f"{field}.material", d["material"])
+        mat = _material(f"{field}.material", d["material"], materials)
     else:
-        if not custom:
-            raise SpecError(f"{field}.material", None,
-                            "is required (a material name) unless E, G and rho are given")
-        mat = _material(field, {k: d[k] for k in MATERIAL_KEYS if k in d})
-    thickness = d["thickness"]
-    if isinstance(thickness, str):
-        if thickness != "core":
-            raise SpecError(f"{field}.thickness", thickness, 'must be a length [m] or "core"')
-        thickness = None
+        mat = _material(field, {k: d[k] for k in ("E", "G", "rho", "name") if k in d},
+                        materials)
+    thickness = None if d["thickness"] == "core" else d["thickness"]
     side = None
     if "side_material" in d:
-        side = _material(f"{field}.side_material", d["side_material"])
+        side = _material(f"{field}.side_material", d["side_material"], materials)
     return Layer(material=mat, thickness=thickness, side_material=side,
                  side_width=d.get("side_width", 0.0), side_height=d.get("side_height"),
                  field=field)
 
 
-def construction_from_dict(d: Mapping, prefix: str = "ski") -> Construction:
-    """Validate a plain dict (parsed TOML, SI values) of the construction form of ``[ski]``.
+def construction_from_dict(d: Mapping, *, materials: Mapping[str, Material] | None = None,
+                           prefix: str = "ski") -> Construction:
+    """Map a validated construction dict (SI values) onto a :class:`Construction`.
 
     Parameters
     ----------
     d : mapping
         Keys ``name``, ``provenance`` (optional), ``planform``, ``core``, ``camber``
-        (optional), ``layers`` as in the module docstring.
+        (optional), ``layers`` as in the module docstring, already validated (by
+        :mod:`skisim.io.config`, or a packaged preset file).
+    materials : mapping of str to Material, optional
+        The materials that layers may name (e.g. :func:`skisim.construction.packaged_materials`);
+        None: only custom materials.
     prefix : str
         Dotted prefix of the field names in error messages.
 
@@ -144,25 +119,19 @@ def construction_from_dict(d: Mapping, prefix: str = "ski") -> Construction:
     Raises
     ------
     SpecError
-        Naming the dotted field (``ski.layers[3].E``), the value and the reason.
+        From the specs' checks, naming the dotted field (``ski.layers[3].E``), the value and the
+        reason; also for a dict of the wrong shape (validate it at the io boundary first).
     """
-    _check_keys(prefix, d, TOP_KEYS, required=("planform", "core", "layers"))
-    pf = d["planform"]
-    _check_keys(f"{prefix}.planform", pf, PLANFORM_KEYS, required=PLANFORM_REQUIRED)
-    planform = PlanForm(**pf, field=f"{prefix}.planform")
-    core_d = d["core"]
-    _check_keys(f"{prefix}.core", core_d, CORE_KEYS, required=CORE_KEYS)
-    core = CoreProfile(**core_d, field=f"{prefix}.core")
-    camber_d = d.get("camber", {})
-    _check_keys(f"{prefix}.camber", camber_d, CAMBER_KEYS)
-    camber = CamberProfile(**camber_d, field=f"{prefix}.camber")
-    layers_d = d["layers"]
-    if isinstance(layers_d, (str, bytes, Mapping)) or not hasattr(layers_d, "__iter__"):
-        raise SpecError(f"{prefix}.layers", layers_d, "must be an array of tables")
-    layers = tuple(_layer(f"{prefix}.layers[{i}]", layer) for i, layer in enumerate(layers_d))
-    for name in ("name", "provenance"):
-        if name in d and not isinstance(d[name], str):
-            raise SpecError(f"{prefix}.{name}", d[name], "must be a string")
+    try:
+        planform = PlanForm(**d["planform"], field=f"{prefix}.planform")
+        core = CoreProfile(**d["core"], field=f"{prefix}.core")
+        camber = CamberProfile(**d.get("camber", {}), field=f"{prefix}.camber")
+        layers = tuple(_layer(f"{prefix}.layers[{i}]", layer, materials)
+                       for i, layer in enumerate(d["layers"]))
+    except (KeyError, TypeError, AttributeError) as exc:
+        raise SpecError(prefix, type(d).__name__,
+                        f"is not a validated construction dict ({type(exc).__name__}: {exc}); "
+                        "validate it with skisim.io.config.load_config") from None
     return Construction(planform=planform, core=core, camber=camber, layers=layers,
                         name=d.get("name", "custom"),
                         provenance=d.get("provenance", "user supplied construction"),

@@ -1,23 +1,30 @@
-"""Packaged data: materials, ski presets (TOML files with provenance) and their loaders.
+"""Packaged data: materials, ski presets, snow presets (each with its provenance).
 
-- :data:`MATERIALS`, :func:`material` - ``materials.toml``;
-- :data:`SKI_PRESETS`, :func:`ski_preset`, :func:`ski_preset_construction` - ``skis/<name>.toml``,
-  each in the construction form of the ``[ski]`` config section, built with
-  :func:`skisim.construction.build_ski` (cached: a preset is built once per process);
-- ``snow_preset`` / ``SNOW_PRESETS`` are forwarded lazily from :mod:`skisim.data.snow`.
+Pure data and their readers, nothing built here (no import of skisim beyond
+:mod:`skisim.specs`, the bottom layer):
 
-This is the only package below the CLI that reads files, and it reads only its own package data.
+- :data:`MATERIALS`, :func:`materials_table`, :func:`material` - ``materials.toml``;
+- :data:`SKI_PRESETS`, :func:`ski_preset_dict` - ``skis/<name>.toml``, each in the construction
+  form of the ``[ski]`` config section (SI units). The built presets are
+  :func:`skisim.construction.ski_preset` (cached);
+- :data:`SNOW_PRESETS`, :func:`snow_preset` (a :class:`~skisim.specs.Snow`; a snow preset is a
+  handful of numbers, so it is a spec right away), :func:`snow_preset_values` - :mod:`.snow`.
 """
 
 from __future__ import annotations
 
+import copy
 import functools
-import importlib
 import tomllib
 from importlib import resources
 
-from skisim.specs.construction import Construction, Material
-from skisim.specs.ski import Ski, SpecError
+from skisim.specs.construction import Material
+from skisim.specs.ski import SpecError
+
+from .snow import SNOW_PRESETS, snow_preset, snow_preset_values
+
+__all__ = ["MATERIALS", "SKI_PRESETS", "SNOW_PRESETS", "material", "materials_table",
+           "ski_preset_dict", "snow_preset", "snow_preset_values"]
 
 SKI_PRESETS: tuple[str, ...] = ("xt165", "carver170", "xt165_1ti")
 
@@ -32,8 +39,9 @@ def _materials_table() -> dict:
     return _read_toml("materials.toml")
 
 
-def _material_names() -> tuple[str, ...]:
-    return tuple(_materials_table())
+def materials_table() -> dict:
+    """The packaged materials as ``{name: {"E": Pa, "G": Pa, "rho": kg/m^3, ...}}`` (a copy)."""
+    return copy.deepcopy(_materials_table())
 
 
 def material(name: str) -> Material:
@@ -53,35 +61,7 @@ def material(name: str) -> Material:
 
 
 def ski_preset_dict(name: str) -> dict:
-    """The raw construction dict of a ski preset (a fresh copy; SI units)."""
-    if name not in SKI_PRESETS:
-        raise SpecError("ski.preset", name, f"unknown preset; valid: {', '.join(SKI_PRESETS)}")
-    return _read_toml("skis", f"{name}.toml")
-
-
-@functools.lru_cache(maxsize=16)
-def ski_preset_construction(name: str) -> Construction:
-    """The validated :class:`Construction` of a ski preset."""
-    from skisim.construction import construction_from_dict
-
-    return construction_from_dict(ski_preset_dict(name), prefix=f"data.skis.{name}")
-
-
-@functools.lru_cache(maxsize=16)
-def ski_preset(name: str) -> Ski:
-    """A packaged ski preset, built from its layup (cached).
-
-    Parameters
-    ----------
-    name : str
-        One of :data:`SKI_PRESETS`: ``"xt165"`` (seed 002's ski, two titanal sheets),
-        ``"carver170"`` (seed 001's ski, same layup), ``"xt165_1ti"`` (xt165 without the upper
-        titanal sheet).
-
-    Returns
-    -------
-    Ski
-        Frozen; its arrays are read-only, so sharing the cached object is safe.
+    """The raw construction dict of a ski preset (a fresh copy; SI units).
 
     Raises
     ------
@@ -90,14 +70,10 @@ def ski_preset(name: str) -> Ski:
     """
     if name not in SKI_PRESETS:
         raise SpecError("ski.preset", name, f"unknown preset; valid: {', '.join(SKI_PRESETS)}")
-    from skisim.construction import build_ski
-
-    return build_ski(ski_preset_construction(name))
+    return _read_toml("skis", f"{name}.toml")
 
 
 def __getattr__(name: str):
-    if name == "MATERIALS":
-        return _material_names()
-    if name in ("snow_preset", "SNOW_PRESETS"):
-        return getattr(importlib.import_module(f"{__name__}.snow"), name)
+    if name == "MATERIALS":  # read on first use: importing skisim.data reads no file
+        return tuple(_materials_table())
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,0 +1,74 @@
+"""The registry of config sections: which pydantic model validates ``[name]``, for which commands.
+
+Modules that register sections are imported on demand from :data:`SECTION_MODULES` (a module that
+does not exist yet is skipped), so a config with ``[scenario]`` loads in a fresh worker process
+without anybody importing the dynamics first.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from .fields import ConfigSection
+
+__all__ = ["META_KEYS", "SECTIONS", "SECTION_MODULES", "SectionSpec", "import_section_modules",
+           "register_section", "section_users"]
+
+#: Top-level keys that are not sections (free text kept in the resolved config).
+META_KEYS = ("title", "description")
+
+#: Modules imported on demand because they register sections (skipped while they do not exist).
+SECTION_MODULES: tuple[str, ...] = ("skisim.io.dynamics_config", "skisim.io.skier_config")
+
+
+@dataclass(frozen=True)
+class SectionSpec:
+    """A registered section: its name, model, the commands that use it (None: all) and whether
+    its defaults are filled in when a config for one of them omits it."""
+
+    name: str
+    model: type[ConfigSection]
+    commands: tuple[str, ...] | None
+    fill_default: bool
+
+
+#: The registered sections, by name.
+SECTIONS: dict[str, SectionSpec] = {}
+
+
+def register_section(name: str, model: type[ConfigSection], *,
+                     commands: Iterable[str] | None = None, fill_default: bool = False) -> None:
+    """Register (or replace) the model that validates the config section ``[name]``.
+
+    Parameters
+    ----------
+    name : str
+        Section (top-level table) name.
+    model : type
+        A :class:`ConfigSection` subclass. It may define ``resolve(self) -> dict`` instead of the
+        default ``resolved()`` (see the ski section) and ``exclusive_groups``.
+    commands : iterable of str, optional
+        Commands that use the section; None: all.
+    fill_default : bool
+        Fill the section's defaults when a config for one of ``commands`` omits it.
+    """
+    SECTIONS[name] = SectionSpec(name, model, None if commands is None else tuple(commands),
+                                 fill_default)
+
+
+def import_section_modules() -> None:
+    """Import the modules of :data:`SECTION_MODULES` (they register their sections)."""
+    for module in SECTION_MODULES:
+        try:
+            importlib.import_module(module)
+        except ModuleNotFoundError as exc:
+            if exc.name != module:
+                raise
+
+
+def section_users(name: str) -> tuple[str, ...] | None:
+    """The commands that use section ``name`` (None: every command)."""
+    import_section_modules()
+    return SECTIONS[name].commands

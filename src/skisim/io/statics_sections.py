@@ -1,0 +1,92 @@
+"""The statics' config sections: ``[snow]``, ``[load]``, ``[solver]``; and the registration of
+these and ``[ski]`` (:mod:`skisim.io.ski_section`) in this order."""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+from pydantic import model_validator
+
+from .fields import ConfigSection, FieldProblem, Quantity
+from .sections import register_section, section_users
+from .ski_section import SkiSection, check_preset
+
+__all__ = ["DEFAULT_SNOW_PRESET", "LoadSection", "SnowSection", "SolverSection"]
+
+DEFAULT_SNOW_PRESET = "hard"
+
+
+class SnowSection(ConfigSection):
+    """``[snow]``: a preset (default "hard") and/or explicit values, which override the preset's."""
+
+    preset: str | None = None
+    k: Quantity("foundation_stiffness", positive=True,
+                hint="foundation stiffness of p = k d") = None
+    hardness: Quantity("foundation_stiffness", positive=True,
+                       hint="hypoplastic hardness H of F = H V") = None
+    shear_strength: Quantity("pressure", nonnegative=True) = None
+    mu0: Quantity("dimensionless", nonnegative=True) = None
+    mu1: Quantity("slowness", nonnegative=True) = None
+    unloading_f1: Quantity("dimensionless", lower=0.0, upper=1.0) = None
+    unloading_f2: Quantity("dimensionless", lower=0.0, upper=1.0) = None
+
+    @model_validator(mode="after")
+    def _known_preset(self):
+        if self.preset is not None:
+            check_preset(self.preset, "SNOW_PRESETS")
+        return self
+
+    def resolve(self) -> dict:
+        out = self.resolved()
+        out.setdefault("preset", DEFAULT_SNOW_PRESET)
+        return out
+
+
+# --------------------------------------------------------------------------- [load]
+class LoadSection(ConfigSection):
+    """``[load]``: the static load at the binding (seed 000). Exactly one of Mx and edge_angle."""
+
+    exclusive_groups: ClassVar = (("Mx", "edge_angle"),)
+
+    Fz: Quantity("force") = 2000.0  # the solver checks Fz + weight > 0 (it knows the weight)
+    Mx: Quantity("moment") = None
+    My: Quantity("moment") = 0.0
+    edge_angle: Quantity("angle", lower=-math.pi / 2, upper=math.pi / 2, lower_open=True,
+                         upper_open=True, hint="negative: the other edge") = None
+    binding_xi: Quantity("length", nonnegative=True, hint="measured from the tail end") = None
+    plate_length: Quantity("length", nonnegative=True, hint="0 = point load") = 0.30
+
+    @model_validator(mode="after")
+    def _one_of_mx_edge_angle(self):
+        if (self.Mx is None) == (self.edge_angle is None):
+            value = None if self.Mx is None else {"Mx": self.Mx, "edge_angle": self.edge_angle}
+            users = section_users("load")
+            used_by = "" if users is None else (
+                " (the [load] section is used by " + ", ".join(f"'{c}'" for c in users)
+                + (" only)" if len(users) == 1 else ")"))
+            raise FieldProblem("Mx", value,
+                               "give exactly one of load.Mx and load.edge_angle" + used_by)
+        return self
+
+
+class SolverSection(ConfigSection):
+    """``[solver]``: numerical settings of the static solver (skisim.statics.PressureSolver).
+
+    Unset keys take the solver's defaults. The dynamics may extend this model (subclass it and
+    register the subclass) with its own settings.
+    """
+
+    n_elements: int | None = None
+    n_contact_points: int | None = None
+    tolerance: Quantity("dimensionless", positive=True) = None
+    max_iterations: int | None = None
+    n_eta: int | None = None
+    output_per_element: int | None = None
+
+
+register_section("ski", SkiSection, fill_default=True)
+register_section("snow", SnowSection, fill_default=True)
+register_section("load", LoadSection, commands=("pressure",), fill_default=True)
+register_section("solver", SolverSection)
+
