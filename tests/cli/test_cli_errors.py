@@ -184,3 +184,36 @@ def test_bad_turn_input(cli, example, overrides, words):
         args += ["--set", item]
     status, out, err = cli(*args)
     assert_clean_error(status, out, err, *words)
+
+
+def test_sections_the_command_does_not_use_are_warned_about_once(cli, monkeypatch):
+    """One file may serve several commands: `pressure` on a turn file names each turn section
+    it ignores, once, on stderr (the run itself is replaced: only the config matters here)."""
+    from skisim import api
+    from skisim.statics import SolverError
+
+    def failing(cfg):
+        assert "scenario" not in cfg and "sledge" not in cfg
+        raise SolverError("stop after the config")
+
+    monkeypatch.setitem(api.COMMANDS, "pressure", failing)
+    status, out, err = cli("pressure", EXAMPLES / "seed001_sledge.toml", "--set", "load.Mx=55")
+    lines = err.strip().splitlines()
+    assert status == 1 and out == ""
+    warnings = [line for line in lines if line.startswith("warning: ")]
+    assert "warning: [scenario] is not used by 'pressure' (used by: turn, model)" in warnings
+    assert len(warnings) == len(set(warnings)) >= 2
+    assert lines[-1] == "error: SolverError: stop after the config"
+
+
+def test_turn_with_a_load_override_names_who_uses_load(cli):
+    status, out, err = cli("turn", EXAMPLES / "seed001_sledge.toml", "--set", "load.Fz=2000")
+    assert_clean_error(status, out, err, "load.Mx = None",
+                       "(the [load] section is used by 'pressure' only)")
+
+
+@pytest.mark.parametrize("value", ['"2 kN/"', '"2 kN kN/"', '"2 N m/"', '"2 2 kN"', '"nan kN"',
+                                   '"inf N"', '"1e400 N"', '""', '"  "', '"kN"'])
+def test_bad_unit_strings_are_one_line_errors(cli, value):
+    status, out, err = cli("pressure", SEED000, "--set", f"load.Fz={value}")
+    assert_clean_error(status, out, err, "load.Fz")

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from skisim.io import config as config_module
 from skisim.io.config import (
@@ -300,3 +302,88 @@ def test_indexed_layer_keys_for_layup_sweeps():
     assert api.build_ski(thicker).interp("EI", 0.681) > api.build_ski(cfg).interp("EI", 0.681)
     with pytest.raises(ConfigError, match=r"ski.layers\[9\] does not exist"):
         apply_overrides(cfg, {"ski.layers[9].thickness": 0.001})
+
+
+# --------------------------------------------------------------------------- used sections
+def test_a_section_the_command_does_not_use_is_named_and_left_out():
+    messages = []
+    cfg = load_config(EXAMPLES / "seed000_pressure.toml", command="turn",
+                      on_unused=messages.extend)
+    assert messages == ["[load] is not used by 'turn' (used by: pressure)"]
+    assert "load" not in cfg and "scenario" in cfg  # the turn's own sections are filled
+    again = []
+    assert load_config(cfg, command="turn", on_unused=again.extend) == cfg  # idempotent
+    assert again == []
+
+
+def test_unused_sections_of_a_turn_file_for_pressure():
+    from skisim.io.config import unused_sections
+
+    raw = {"ski": {"preset": "xt165"}, "slope": {}, "sledge": {}, "scenario": {},
+           "load": {"Mx": 55}}
+    assert unused_sections(raw, "pressure") == [
+        ("slope", ("turn", "model")), ("sledge", ("turn", "model")),
+        ("scenario", ("turn", "model"))]
+    assert unused_sections(raw, None) == []
+    with pytest.warns(config_module.ConfigWarning, match=r"\[scenario\] is not used by "
+                      r"'pressure' \(used by: turn, model\)"):
+        cfg = load_config(raw, command="pressure")
+    assert sorted(cfg) == ["load", "ski", "snow"]
+
+
+def test_an_unused_section_is_still_validated():
+    with pytest.raises(ConfigError, match="load.Fz"):
+        load_config({"load": {"Fz": "2 m", "Mx": 1.0}}, command="turn")
+
+
+def test_missing_mx_names_the_command_that_uses_load():
+    with pytest.raises(ConfigError) as info:
+        load_config(EXAMPLES / "seed001_sledge.toml", ["load.Fz=2000"], command="turn")
+    assert str(info.value) == ("load.Mx = None: give exactly one of load.Mx and load.edge_angle"
+                               " (the [load] section is used by 'pressure' only)")
+
+
+@pytest.mark.parametrize("angle_deg", [-89.0, -30.0, 0.0, 30.0, 89.0])
+def test_edge_angle_may_be_negative(angle_deg):
+    cfg = load_config({"load": {"edge_angle": f"{angle_deg} deg"}})
+    assert cfg["load"]["edge_angle"] == pytest.approx(math.radians(angle_deg), rel=1e-12)
+
+
+# --------------------------------------------------------------------------- fuzz
+
+_KEYS = st.sampled_from(["ski", "snow", "load", "solver", "slope", "sledge", "title", "preset",
+                         "Fz", "Mx", "edge_angle", "edge_angle_deg", "k", "table", "planform",
+                         "layers", "n_eta", "inclination", "mass", "xyz"])
+_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=12)
+    | st.sampled_from(["2 kN", "58 deg", "xt165", "hard", "core", "2 kN/", "1e400 N"]),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(_KEYS, inner, max_size=4),
+    max_leaves=12)
+
+
+@settings(max_examples=250, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(raw=st.dictionaries(_KEYS, _VALUES, max_size=5),
+       command=st.sampled_from([None, "pressure", "turn"]))
+def test_fuzz_load_config_gives_a_dict_or_a_config_error(raw, command):
+    try:
+        cfg = load_config(raw, command=command, on_unused=lambda lines: None)
+    except ConfigError:
+        return
+    assert isinstance(cfg, dict)
+    json.dumps(cfg)  # plain JSON values
+
+
+# --------------------------------------------------------------------------- import order
+@pytest.mark.parametrize("module", ["skisim.data", "skisim.construction",
+                                    "skisim.construction.presets", "skisim.io.config",
+                                    "skisim.io.units", "skisim.io.ski_section"])
+def test_each_module_imports_first_in_a_fresh_interpreter(module):
+    """No import cycle: each module imports first; skisim.data pulls in nothing but specs."""
+    import subprocess
+    import sys
+
+    code = (f"import sys, {module}\n"
+            "loaded = sorted(m for m in sys.modules if m.startswith('skisim.'))\n"
+            f"if '{module}' == 'skisim.data':\n"
+            "    assert all(m.startswith(('skisim.data', 'skisim.specs')) for m in loaded), loaded")
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -97,7 +97,9 @@ def config_from_args(args: argparse.Namespace, command: str | None = None,
     source = getattr(args, "config", None)
     if source is None:
         source = dict(default or {})
-    return load_config(source, getattr(args, "overrides", ()) or (), command=command)
+    return load_config(source, getattr(args, "overrides", ()) or (), command=command,
+                       on_unused=lambda lines: print(*(f"warning: {line}" for line in lines),
+                                                     sep="\n", file=sys.stderr))
 
 
 def to_jsonable(obj):

@@ -93,7 +93,13 @@ class SkiTableSection(ConfigSection):
 
 
 # --------------------------------------------------------------------------- construction
-class PlanformSection(ConfigSection):
+class _ConstructionTable(ConfigSection):
+    """Base of the construction's tables: built on first use (most configs name a preset)."""
+
+    model_config = ConfigDict(defer_build=True)
+
+
+class PlanformSection(_ConstructionTable):
     """``[ski.planform]``: see :class:`skisim.specs.PlanForm` (contact widths XOR radius)."""
 
     length: Quantity("length", positive=True)
@@ -108,7 +114,7 @@ class PlanformSection(ConfigSection):
     sidecut_radius: Quantity("length", positive=True) = None
 
 
-class CoreSection(ConfigSection):
+class CoreSection(_ConstructionTable):
     """``[ski.core]``: the core thickness profile (:class:`skisim.specs.CoreProfile`)."""
 
     plateau_thickness: Quantity("length", positive=True)
@@ -120,7 +126,7 @@ class CoreSection(ConfigSection):
     shovel_xi: Quantity("length")
 
 
-class CamberSection(ConfigSection):
+class CamberSection(_ConstructionTable):
     """``[ski.camber]``: optional; unset keys take :class:`skisim.specs.CamberProfile`'s
     defaults. A negative camber height is rocker."""
 
@@ -129,7 +135,7 @@ class CamberSection(ConfigSection):
     tail_rise: Quantity("length", nonnegative=True) = None
 
 
-class MaterialSection(ConfigSection):
+class MaterialSection(_ConstructionTable):
     """A custom material ``{E, G, rho[, name]}`` (E, G [Pa], rho [kg/m^3])."""
 
     E: Quantity("pressure", positive=True)
@@ -181,7 +187,7 @@ def _array_of_tables(value):
 MaterialRef = Annotated[Any, BeforeValidator(_material_ref)]
 
 
-class LayerSection(ConfigSection):
+class LayerSection(_ConstructionTable):
     """``[[ski.layers]]``: one level of the layup, bottom to top (:class:`skisim.specs.Layer`).
 
     A packaged ``material`` or a custom one (``E``, ``G``, ``rho``, optional ``name``);
@@ -219,7 +225,7 @@ class LayerSection(ConfigSection):
         return self
 
 
-class ConstructionSection(ConfigSection):
+class ConstructionSection(_ConstructionTable):
     """The construction form of ``[ski]``: plan form, core, camber, layers bottom to top."""
 
     name: str | None = None
