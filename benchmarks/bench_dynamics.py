@@ -36,7 +36,7 @@ def main():
 
     import mujoco
 
-    from skisim.data import ski_preset
+    from skisim.construction import ski_preset
     from skisim.dynamics import kernel as kn
     from skisim.dynamics.simulate import launch, prepare_sledge, simulate_turn
     from skisim.specs import Slope, Snow

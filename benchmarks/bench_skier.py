@@ -12,7 +12,7 @@ import time
 import mujoco
 
 from skisim.analysis.sequence import sequence_summary
-from skisim.data import ski_preset
+from skisim.construction import ski_preset
 from skisim.dynamics.skier import launch_skier, prepare_skier, simulate_sequence
 from skisim.specs import Slope, Snow
 from skisim.specs.skier import SequenceScenario

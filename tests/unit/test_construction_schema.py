@@ -122,6 +122,7 @@ def test_unit_strings_in_a_custom_material(layup):
      "ski.layers[3].G", "is required"),
     (lambda d: d["layers"][3].pop("material"), "ski.layers[3].material", "is required"),
     (lambda d: d["layers"][1].update(E=1e9), "ski.layers[1].E", "not both"),
+    (lambda d: d["layers"][1].update(name="skin"), "ski.layers[1].name", "custom material"),
     (lambda d: d["layers"][1].update(thickness="cor"), "ski.layers[1].thickness", '"core"'),
     (lambda d: d["layers"][1].update(thickness=0.0), "ski.layers[1].thickness",
      "must be positive"),

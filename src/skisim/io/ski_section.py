@@ -210,10 +210,12 @@ class LayerSection(_ConstructionTable):
         custom = {k: getattr(self, k) for k in ("E", "G", "rho")}
         given = [k for k, v in custom.items() if v is not None]
         if self.material is not None:
-            if given or self.name is not None:
-                key = given[0] if given else "name"
-                raise FieldProblem(key, getattr(self, key),
+            if given:
+                raise FieldProblem(given[0], custom[given[0]],
                                    "give either material or custom E, G, rho, not both")
+            if self.name is not None:
+                raise FieldProblem("name", self.name, "names a custom material (E, G, rho); a "
+                                   "packaged material keeps its own name")
         elif not given:
             raise FieldProblem("material", None,
                                "is required (a material name) unless E, G and rho are given")
