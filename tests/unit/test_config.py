@@ -325,9 +325,11 @@ def test_unused_sections_of_a_turn_file_for_pressure():
         ("slope", ("turn", "model")), ("sledge", ("turn", "model")),
         ("scenario", ("turn", "model"))]
     assert unused_sections(raw, None) == []
-    with pytest.warns(config_module.ConfigWarning, match=r"\[scenario\] is not used by "
-                      r"'pressure' \(used by: turn, model\)"):
+    with pytest.warns(config_module.ConfigWarning) as record:
         cfg = load_config(raw, command="pressure")
+    assert [str(w.message) for w in record] == [
+        f"[{name}] is not used by 'pressure' (used by: turn, model)"
+        for name in ("slope", "sledge", "scenario")]
     assert sorted(cfg) == ["load", "ski", "snow"]
 
 
