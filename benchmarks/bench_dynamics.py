@@ -3,7 +3,7 @@ between MuJoCo and the snow kernel, the numpy reference kernel, the 13 s skier r
 (bench_skier.py), and (with --study) the wall time of the 18-case seed-001 Table 1 study and of
 the 42-case seed-002 study.
 
-    /work/venv/bin/python benchmarks/bench_dynamics.py [--study] [--workers 2] [--no-skier]
+    python benchmarks/bench_dynamics.py [--study] [--workers 2] [--no-skier]
 
 Prints figures only; nothing is asserted. Timings are the best of several repeats (the machine
 is shared).

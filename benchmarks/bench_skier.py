@@ -2,7 +2,7 @@
 
 Prints the wall time of the settle phase and of the run, the speed factor (simulated / wall
 seconds), and the split between MuJoCo's step and the compiled per-step call.
-Run: /work/venv/bin/python benchmarks/bench_skier.py [duration_s]
+Run: python benchmarks/bench_skier.py [duration_s]
 """
 
 import math

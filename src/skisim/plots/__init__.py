@@ -23,3 +23,24 @@ def finish(fig, path, dpi: int = 150):
     fig.savefig(path, dpi=dpi)
     figure_module().close(fig)
     return path
+
+
+def case_title(attrs, fields, extra=()) -> str:
+    """One line naming a case for a figure title: the ski's name, then each present field.
+
+    Parameters
+    ----------
+    attrs : mapping
+        A result Dataset's attrs (``ski_name`` and the fields' keys).
+    fields : iterable of (str, str, float)
+        (attrs key, format template with one ``{}`` for the number, factor applied first);
+        absent keys are skipped.
+    extra : iterable of str
+        Further parts appended as they are.
+    """
+    parts = [str(attrs.get("ski_name", "ski"))]
+    for key, template, factor in fields:
+        if attrs.get(key) is not None:
+            parts.append(template.format(float(attrs[key]) * factor))
+    parts.extend(extra)
+    return ", ".join(parts)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import figure_module, finish
+from . import case_title, figure_module, finish
 
 
 def _resample_from_edge(p_kpa, from_edge_mm, depth_mm, n=160):
@@ -22,6 +22,12 @@ def _resample_from_edge(p_kpa, from_edge_mm, depth_mm, n=160):
         p = p_kpa[i][inside][order]
         out[i] = np.interp(across, d, p, left=p[0], right=0.0)
     return across, np.where(out > 0, out, np.nan)
+
+
+#: What the title of a static figure names: (attrs key, template, factor).
+CASE_FIELDS = (("k_N_m3", "snow k = {:.3g} N/m^3", 1.0), ("Fz_N", "Fz = {:.4g} N", 1.0),
+               ("edge_angle_deg", "edge angle {:.1f} deg", 1.0), ("Mx_Nm", "Mx = {:.3g} N m", 1.0),
+               ("My_Nm", "My = {:.3g} N m", 1.0))
 
 
 def plot_pressure_map(ds, path=None, levels: int = 12):
@@ -56,11 +62,7 @@ def plot_pressure_map(ds, path=None, levels: int = 12):
     peak = float(ds.attrs.get("peak_pressure_Pa", np.nan)) / 1e3
     if not np.isfinite(peak):
         peak = float(np.nanmax(shown)) if in_contact.any() else 0.0
-    angle = ds.attrs.get("edge_angle_deg")
-    title = "Pressure on the running surface (blank: no contact)"
-    if angle is not None:
-        title += f", edge angle {float(angle):.1f} deg"
-    ax.set_title(title)
+    fig.suptitle(case_title(ds.attrs, CASE_FIELDS), fontsize=11)
     if in_contact.any() and peak > 0:
         bounds = np.linspace(0.0, max(peak, float(np.nanmax(shown))), levels + 1)
         xi2, eta2 = np.meshgrid(xi, eta, indexing="ij")
@@ -96,7 +98,9 @@ def plot_pressure_map(ds, path=None, levels: int = 12):
     ax.set_ylim(eta[0] * 1.08, eta[-1] * 1.08)
     ax.set_ylabel("eta, across the base [m]")
     zoom.set_xlabel("xi, distance from the tail end [m]")
-    ax.legend(loc="upper right", fontsize=8, framealpha=0.8)
+    # above the axes, so that it hides neither edge nor the contact strip
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, fontsize=8, frameon=False)
+    ax.set_title("Pressure on the running surface (blank: no contact)", fontsize=10, pad=20)
     return finish(fig, path)
 
 
@@ -128,5 +132,5 @@ def plot_pressure_profiles(ds, path=None):
         ax.grid(alpha=0.3)
         ax.axhline(0.0, color="0.5", lw=0.6)
     axes[-1].set_xlabel("xi, distance from the tail end [m]")
-    axes[0].set_title("Along the ski", fontsize=10)
+    axes[0].set_title(f"Along the ski: {case_title(ds.attrs, CASE_FIELDS)}", fontsize=9)
     return finish(fig, path)

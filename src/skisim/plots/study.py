@@ -33,19 +33,64 @@ def _pyplot():
     return plt
 
 
+#: Summary entries that are inputs of the case, echoed into its summary (not results).
+INPUT_ECHOES = ("Fz_N", "My_Nm", "k_N_m3", "binding_xi_m", "ski_weight_N", "sidecut_radius_m",
+                "sidecut_depth_m", "v0_m_s", "edge_angle_rad", "stiffness_scale")
+#: Summary entries that describe the numerics or the run, not the physics.
+DIAGNOSTICS = ("iterations", "scaled_residual", "solve_time_s", "wall_time_s",
+               "wall_per_simulated", "simulated_s", "fit_start_s", "fit_end_s",
+               "turn_fit_rms_m", "turn_fit_max_m", "max_tracking_error_deg")
+
+
+def _numeric_case_variables(ds) -> list[str]:
+    return [name for name, var in ds.data_vars.items()
+            if name not in RESERVED and var.dims == ("case",) and var.dtype.kind in "fiu"]
+
+
+def _echoes_a_swept_key(ds, values: np.ndarray) -> bool:
+    """True when ``values`` equal a numeric swept key's values in every case (an input)."""
+    for key in json.loads(ds.attrs.get("swept_keys", "[]")):
+        if key in ds.coords and ds[key].dtype.kind in "fiu":
+            swept = ds[key].values.astype(float)
+            both = np.isfinite(values) & np.isfinite(swept)
+            if both.any() and np.allclose(values[both], swept[both], rtol=1e-9, atol=0.0):
+                return True
+    return False
+
+
+def classify_variables(ds) -> dict[str, list[str]]:
+    """Sort a study's numeric per-case variables into ``inputs``, ``diagnostics`` and
+    ``metrics``.
+
+    Inputs are the case's own inputs echoed into its summary (:data:`INPUT_ECHOES`, and any
+    variable equal to a swept key in every case, such as ``Fz_N`` beside ``load.Fz``);
+    diagnostics describe the solver or the run (:data:`DIAGNOSTICS`); everything else is a
+    metric, a result of the physics.
+    """
+    groups: dict[str, list[str]] = {"inputs": [], "diagnostics": [], "metrics": []}
+    for name in _numeric_case_variables(ds):
+        if name in DIAGNOSTICS:
+            groups["diagnostics"].append(name)
+        elif name in INPUT_ECHOES or _echoes_a_swept_key(ds, ds[name].values.astype(float)):
+            groups["inputs"].append(name)
+        else:
+            groups["metrics"].append(name)
+    return groups
+
+
 def numeric_metrics(ds, metrics=None) -> list[str]:
     """Numeric metrics of a study Dataset worth drawing.
 
-    With ``metrics=None``: every numeric metric with a finite value that is not the same in every
-    case (relative spread above 1e-12). With a list: those of its names that are numeric metrics.
+    With ``metrics=None``: every numeric result (not an input echo nor a solver diagnostic, see
+    :func:`classify_variables`) with a finite value that is not the same in every case
+    (relative spread above 1e-12). With a list: those of its names that are numeric per-case
+    variables, whatever their kind.
     """
+    candidates = (classify_variables(ds)["metrics"] if metrics is None else
+                  [n for n in _numeric_case_variables(ds) if n in metrics])
     names = []
-    for name, var in ds.data_vars.items():
-        if name in RESERVED or var.dims != ("case",) or var.dtype.kind not in "fiu":
-            continue
-        if metrics is not None and name not in metrics:
-            continue
-        values = var.values.astype(float)
+    for name in candidates:
+        values = ds[name].values.astype(float)
         finite = values[np.isfinite(values)]
         if finite.size == 0:
             continue
@@ -56,8 +101,20 @@ def numeric_metrics(ds, metrics=None) -> list[str]:
     return names
 
 
+def _in_degrees(ds, name: str) -> bool:
+    return ds[name].attrs.get("units", "") == "rad"
+
+
+def _values(ds, name: str) -> np.ndarray:
+    """A variable's values for drawing: radians shown in degrees."""
+    values = ds[name].values
+    if values.dtype.kind in "fiu" and _in_degrees(ds, name):
+        return np.degrees(values.astype(float))
+    return values
+
+
 def _label(ds, name: str) -> str:
-    units = ds[name].attrs.get("units", "")
+    units = "deg" if _in_degrees(ds, name) else ds[name].attrs.get("units", "")
     return f"{name} [{units}]" if units and units != "1" else name
 
 
@@ -110,13 +167,13 @@ def plot_lines(ds, key: str, metrics: list[str], path: Path, group_key: str | No
     """Line plots of each metric against swept ``key`` (one line per ``group_key`` value)."""
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x, names = axis_positions(ds[key].values)
+    x, names = axis_positions(_values(ds, key))
     groups = [(None, np.ones(x.shape, dtype=bool))]
     if group_key is not None:
-        values = ds[group_key].values
+        values = _values(ds, group_key)
         groups = [(v, values == v) for v in dict.fromkeys(values.tolist())]
     for ax, name in zip(axes, metrics, strict=True):
-        y = ds[name].values.astype(float)
+        y = _values(ds, name).astype(float)
         for value, mask in groups:
             order = np.argsort(x[mask], kind="stable")
             label = None if value is None else f"{group_key} = {value:.4g}" if isinstance(
@@ -137,10 +194,10 @@ def plot_heatmaps(ds, keys: tuple[str, str], shape: tuple[int, int], metrics: li
     """Heat maps of each metric over a two-dimensional grid (rows: ``keys[0]``)."""
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics), width=4.6, height=3.6)
-    y_values = ds[keys[0]].values.reshape(shape)[:, 0]
-    x_values = ds[keys[1]].values.reshape(shape)[0, :]
+    y_values = _values(ds, keys[0]).reshape(shape)[:, 0]
+    x_values = _values(ds, keys[1]).reshape(shape)[0, :]
     for ax, name in zip(axes, metrics, strict=True):
-        z = ds[name].values.astype(float).reshape(shape)
+        z = _values(ds, name).astype(float).reshape(shape)
         image = ax.imshow(np.ma.masked_invalid(z), origin="lower", aspect="auto",
                           cmap="viridis", interpolation="nearest")
         ax.set_xticks(range(shape[1]), [_tick(v) for v in x_values], rotation=45,
@@ -152,8 +209,10 @@ def plot_heatmaps(ds, keys: tuple[str, str], shape: tuple[int, int], metrics: li
         fig.colorbar(image, ax=ax)
         if z.size <= 36:
             for (row, col), value in np.ndenumerate(z):
+                if not np.isfinite(value):
+                    continue
                 ax.text(col, row, _tick(value), ha="center", va="center", fontsize="x-small",
-                        color="white")
+                        color=text_colour(image.cmap(image.norm(value))))
     fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: {keys[0]} x {keys[1]}")
     return _save(fig, path)
 
@@ -162,9 +221,9 @@ def plot_scatter(ds, key: str, metrics: list[str], path: Path) -> Path:
     """Every case's metric against swept ``key`` (for samples and grids of more than 2-D)."""
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x, names = axis_positions(ds[key].values)
+    x, names = axis_positions(_values(ds, key))
     for ax, name in zip(axes, metrics, strict=True):
-        ax.plot(x, ds[name].values.astype(float), "o", alpha=0.6, markersize=4)
+        ax.plot(x, _values(ds, name).astype(float), "o", alpha=0.6, markersize=4)
         _categorical_ticks(ax, names)
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
@@ -181,10 +240,10 @@ def plot_main_effects(ds, key: str, metrics: list[str], path: Path) -> Path:
     """
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x, names = axis_positions(ds[key].values)
+    x, names = axis_positions(_values(ds, key))
     levels = np.array(sorted(set(x.tolist())))
     for ax, name in zip(axes, metrics, strict=True):
-        y = ds[name].values.astype(float)
+        y = _values(ds, name).astype(float)
         stats = []
         for level in levels:
             values = y[(x == level) & np.isfinite(y)]
@@ -202,8 +261,19 @@ def plot_main_effects(ds, key: str, metrics: list[str], path: Path) -> Path:
     return _save(fig, path)
 
 
+def text_colour(rgba) -> str:
+    """Black or white, whichever reads better on a cell of colour ``rgba`` (by its relative
+    luminance, WCAG 2: black on cells lighter than about 0.18)."""
+    def linear(c):
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+    r, g, b = (linear(float(c)) for c in rgba[:3])
+    luminance = 0.2126 * r + 0.7152 * g + 0.0722 * b
+    return "black" if luminance > 0.179 else "white"
+
+
 def _tick(value) -> str:
-    return f"{value:.3g}" if isinstance(value, float | np.floating) else str(value)
+    return f"{value:.4g}" if isinstance(value, float | np.floating) else str(value)
 
 
 def _safe(name: str) -> str:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import figure_module, finish
+from . import case_title, figure_module, finish
 
 __all__ = ["plot_track", "plot_force_maps", "plot_stiffness"]
 
@@ -48,42 +48,64 @@ def plot_track(ds, summary: dict, path=None):
     ax.set_ylabel("x down the fall line [m]")
     ax.invert_yaxis()
     ax.set_aspect("equal", adjustable="datalim")
-    theta = np.degrees(ds.attrs["edge_angle_rad"])
-    ax.set_title(f"Track: theta = {theta:.0f} deg, v0 = {ds.attrs['v0_m_s']:g} m/s, "
-                 f"EI x{ds.attrs['stiffness_scale']:g} ({ds.attrs['status']})", fontsize=9)
+    title = case_title(ds.attrs, CASE_FIELDS)
+    ax.set_title(f"Track ({ds.attrs.get('status', '')}, markers every 1 s)\n{title}",
+                 fontsize=8)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return finish(fig, path, dpi=130)
 
 
+#: What the title of a sledge figure names: (attrs key, template, factor).
+CASE_FIELDS = (("hardness_n_m3", "snow H = {:.3g} N/mm^3", 1e-9),
+               ("shear_strength_pa", "p* = {:.3g} kPa", 1e-3),
+               ("edge_angle_rad", "edge angle {:.0f} deg", 180.0 / np.pi),
+               ("v0_m_s", "v0 = {:g} m/s", 1.0), ("stiffness_scale", "EI x{:g}", 1.0))
+
+
 def plot_force_maps(ds, path=None):
     """Normal and lateral force per unit length along the running surface over time, one row
-    per ski, shear-limited regions outlined (seed 001 Fig. 4; tip at the top as in the seed)."""
+    per ski, shear-limited regions outlined (seed 001 Fig. 4).
+
+    The vertical axis is xi, the distance from the tail end, as in every other figure; the tip
+    is at the top, as in the seed's figure. The shear-limit outline is drawn only where the ski
+    carries a lateral force (a point out of the snow is not "at the limit").
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Result of :func:`skisim.dynamics.simulate_turn` (``normal_force``, ``lateral_force`` [N]
+        per sub-segment, ``shear_utilisation`` [-], ``sub_segment_length`` [m]).
+    path : path-like, optional
+        Where to save; None returns the figure.
+    """
     plt = figure_module()
     skis = list(ds["ski"].values)
-    fig, axes = plt.subplots(len(skis), 2, figsize=(10, 3.2 * len(skis)), squeeze=False,
+    fig, axes = plt.subplots(len(skis), 2, figsize=(10, 3.2 * len(skis) + 0.4), squeeze=False,
                              sharex=True)
     t = ds["time"].values
-    s_from_tip = ds.attrs.get("ski_length_m", float(ds["xi"].values[-1])) - ds["xi"].values
+    xi = ds["xi"].values
     L = ds["sub_segment_length"].values
     for row, ski in enumerate(skis):
         normal = ds["normal_force"].sel(ski=ski).values / L
         lateral = np.abs(ds["lateral_force"].sel(ski=ski).values) / L
-        limited = ds["shear_utilisation"].sel(ski=ski).values >= 0.999
+        loaded = (normal > 0.0) & (lateral > 0.0)
+        limited = (ds["shear_utilisation"].sel(ski=ski).values >= 0.999) & loaded
         for col, (data, label) in enumerate(((normal, "normal force [N/m]"),
                                              (lateral, "lateral force [N/m]"))):
             ax = axes[row, col]
-            mesh = ax.pcolormesh(t, s_from_tip, data.T, shading="auto", cmap="viridis")
+            mesh = ax.pcolormesh(t, xi, data.T, shading="auto", cmap="viridis")
             fig.colorbar(mesh, ax=ax, label=label)
             if col == 1 and limited.any():
-                ax.contour(t, s_from_tip, limited.T.astype(float), levels=[0.5], colors="w",
+                ax.contour(t, xi, limited.T.astype(float), levels=[0.5], colors="w",
                            linewidths=0.6)
-            ax.set_ylabel(f"{ski} ski: s from tip [m]")
-            ax.invert_yaxis()
+            ax.set_ylabel(f"{ski} ski: xi from the tail [m]")
+            ax.set_ylim(xi[0], xi[-1])
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     axes[0, 1].set_title("lateral (white: shear limit p* e reached)", fontsize=9)
-    axes[0, 0].set_title("normal to the snow surface", fontsize=9)
+    axes[0, 0].set_title("normal to the snow surface (tip at top)", fontsize=9)
+    fig.suptitle(case_title(ds.attrs, CASE_FIELDS), fontsize=10)
     fig.tight_layout()
     return finish(fig, path, dpi=130)
 
@@ -96,8 +118,8 @@ def plot_stiffness(ds, path=None, scales=(0.5, 1.0, 2.0)):
     real = ds["bending_stiffness"].values / float(ds.attrs["stiffness_scale"])
     for scale, name in zip(scales, ("soft", "real", "stiff"), strict=False):
         ax.plot(xi, real * scale, label=f"{name} (x{scale:g})")
-    ax.set_xlabel("xi from the tail [m]")
-    ax.set_ylabel("EI [N m^2]")
+    ax.set_xlabel("xi, distance from the tail end [m]")
+    ax.set_ylabel("EI [N m$^2$]")
     ax.legend()
     ax.set_title(f"Bending stiffness of {ds.attrs.get('ski_name', 'the ski')}", fontsize=9)
     fig.tight_layout()
