@@ -76,3 +76,20 @@ def test_run_report_draws_an_overview_when_the_run_has_no_figures(tmp_path):
 def test_report_of_a_directory_without_results_exits_2(tmp_path, capsys):
     assert main(["report", str(tmp_path)]) == 2
     assert "study.nc, pressure.nc or turn.nc" in capsys.readouterr().err
+
+
+def test_report_tables_show_numbers_to_their_meaningful_precision(small_study):
+    from skisim.report.html import _fmt, _fmt_cell
+
+    assert _fmt(57.99999999999994) == "58" and _fmt(float("nan")) == "-"
+    assert _fmt_cell("0.009808270614169452") == "0.009808" and _fmt_cell("12") == "12"
+    assert _fmt_cell("") == ""
+    assert main(["report", str(small_study)]) == 0
+    text = (small_study / "report.html").read_text()
+    cells = re.findall(r"<td[^>]*>([^<]*)</td>", text)
+    numbers = [c for c in cells if re.fullmatch(r"-?[\d.]+(e[+-]\d+)?", c)]
+    assert numbers and all(len(re.sub(r"e[+-]\d+$|[-.]", "", n).lstrip("0")) <= 4
+                           for n in numbers), [n for n in numbers if len(n) > 10]
+    # inputs, results, echoed inputs and diagnostics are separate groups of columns
+    assert "results</th>" in text and "diagnostics</th>" in text
+    assert text.index(">peak_pressure_Pa<") < text.index(">Fz_N<") < text.index(">iterations<")

@@ -30,11 +30,13 @@ def register(subparsers):
         description="Print the ski's summary (length, contact length, widths, sidecut radius, "
                     "mass, CoG, EI/GJ at the waist and their range) and write ski.png (width, "
                     "thickness, EI, GJ and mass along the ski) into --out (default: the current "
-                    "directory). Without CONFIG: the default ski (xt165).")
+                    "directory). With --json only the JSON is written, and ski.png only if --out "
+                    "is given. Without CONFIG: the default ski (xt165).")
     _common.add_config_argument(parser, optional=True)
     _common.add_set_option(parser)
     _common.add_json_option(parser)
-    _common.add_out_option(parser, default=".", help="directory for ski.png (default: .)")
+    _common.add_out_option(parser, help="directory for ski.png (default: the current directory; "
+                                        "with --json: no figure unless --out is given)")
     parser.add_argument("--no-plot", action="store_true", help="do not write the figure")
     _common.add_debug_option(parser)
     return parser
@@ -74,5 +76,7 @@ def describe_ski(cfg: dict, out=None, plot: bool = True, json_output: bool = Fal
 
 def run(args) -> int:
     cfg = _common.config_from_args(args)
-    describe_ski(cfg, out=args.out, plot=not args.no_plot, json_output=args.json)
+    # a --json run is for scripts: it writes nothing into the current directory unasked
+    out = args.out if args.out is not None else (None if args.json else ".")
+    describe_ski(cfg, out=out, plot=not args.no_plot, json_output=args.json)
     return 0

@@ -20,12 +20,13 @@ from pathlib import Path
 
 #: The seed documents the models come from (the provenance section cites them).
 REFERENCES = {
-    "seed000": "Seed 000: the static pressure distribution on the running surface of an edged ski "
-               "(beam with torsion on a linear snow foundation p = k d; hard snow, Fz = 2 kN, "
-               "My = 20 N m, Mx = 55 N m, edge angle 58 deg, peak pressure 250 kPa).",
-    "seed001": "Seed 001: D. Heinrich et al., Influence of Ski Bending Stiffness on the Turning "
-               "Radius of Alpine Skis at Different Edging Angles and Velocities (ski sledge, "
-               "Table 1: 3 stiffnesses x 3 edge angles x 2 initial speeds).",
+    "seed000": "Seed 000: the static pressure distribution under an edged ski (the statics "
+               "source document; it names no title or authors): a beam with torsion on a linear "
+               "snow foundation p = k d; hard snow, Fz = 2 kN, My = 20 N m, Mx = 55 N m, edge "
+               "angle 58 deg, peak pressure 250 kPa.",
+    "seed001": "Seed 001: Dieter Heinrich et al., Influence of Ski Bending Stiffness on the "
+               "Turning Radius of Alpine Skis at Different Edging Angles and Velocities (ski "
+               "sledge, Table 1: 3 stiffnesses x 3 edge angles x 2 initial speeds).",
     "seed002": "Seed 002: M. Mössner, D. Heinrich, P. Kaps, H. Schretter, W. Nachbauer, Effects "
                "of Ski Stiffness in a Sequence of Ski Turns (skier model, snow contact law).",
 }
@@ -50,10 +51,34 @@ def _esc(value) -> str:
     return html.escape(str(value), quote=True)
 
 
+#: Significant digits of the numbers in the report's tables (the results are not more
+#: accurate than this: meshes, time steps and fits set their precision).
+SIGNIFICANT_DIGITS = 4
+
+
 def _fmt(value) -> str:
+    """A table cell: floats to :data:`SIGNIFICANT_DIGITS` significant digits, NaN as "-"."""
+    if isinstance(value, bool):
+        return str(value)
     if isinstance(value, float):
-        return "-" if value != value else f"{value:.6g}"
+        if value != value:
+            return "-"
+        return f"{value:.{SIGNIFICANT_DIGITS}g}"
     return str(value)
+
+
+def _fmt_cell(text: str) -> str:
+    """A CSV cell for display: integers as they are, other numbers through :func:`_fmt`,
+    empty numbers as "-"."""
+    try:
+        int(text)
+        return text
+    except ValueError:
+        pass
+    try:
+        return _fmt(float(text))
+    except ValueError:
+        return text
 
 
 def _kv_table(rows) -> str:
@@ -62,8 +87,12 @@ def _kv_table(rows) -> str:
     return f"<table>{body}</table>"
 
 
-def _grid_table(header: list[str], rows: list[list], status_column: int | None = None) -> str:
+def _grid_table(header: list[str], rows: list[list], status_column: int | None = None,
+                groups: list[tuple[str, int]] | None = None) -> str:
     head = "".join(f"<th>{_esc(h)}</th>" for h in header)
+    if groups:  # a first header row naming each group of columns
+        head = "".join(f"<th class='text' colspan='{n}'>{_esc(g)}</th>" for g, n in groups
+                       if n) + "</tr><tr>" + head
     lines = []
     for row in rows:
         failed = status_column is not None and row[status_column] == "failed"
@@ -71,6 +100,36 @@ def _grid_table(header: list[str], rows: list[list], status_column: int | None =
                         for v in row)
         lines.append(f"<tr{' class=failed' if failed else ''}>{cells}</tr>")
     return f"<div class='wide'><table><tr>{head}</tr>{''.join(lines)}</table></div>"
+
+
+def _result_columns(ds, header: list[str], swept: list[str]
+                    ) -> tuple[list[int], list[tuple[str, int]]]:
+    """Order of the study.csv columns in the report and their groups: the case and its
+    inputs (swept keys), its status, the results, the inputs echoed by the summary, the
+    solver/run diagnostics, and the rest (error text)."""
+    from skisim.plots.study import classify_variables
+
+    kinds = classify_variables(ds)
+    named = [("case and its swept inputs", ["case", *swept]), ("status", ["case_status"]),
+             ("results", kinds["metrics"]), ("inputs echoed by the summary", kinds["inputs"]),
+             ("diagnostics", [*kinds["diagnostics"], "case_wall_time_s"])]
+    order: list[int] = []
+    groups = []
+    for title, names in named:
+        indices = [header.index(n) for n in names if n in header and header.index(n) not in order]
+        order += indices
+        groups.append((title, len(indices)))
+    # string metrics (a solver status) sit with the results; the error text comes last
+    rest = [i for i, h in enumerate(header) if i not in order and h not in ("case_key",
+                                                                           "case_error")]
+    if rest:
+        position = sum(n for _, n in groups[:3])
+        order[position:position] = rest
+        groups[2] = (groups[2][0], groups[2][1] + len(rest))
+    if "case_error" in header:
+        order.append(header.index("case_error"))
+        groups.append(("error", 1))
+    return order, groups
 
 
 def _is_number(text) -> bool:
@@ -164,14 +223,15 @@ def _study_sections(directory: Path) -> tuple[str, list[str]]:
         with csv_path.open(newline="", encoding="utf-8") as handle:
             rows = list(csv.reader(handle))
         header, body = rows[0], rows[1:]
-        keep = [i for i, h in enumerate(header) if h != "case_key"]
-        status_col = [header[i] for i in keep].index("case_status") if "case_status" in \
-            header else None
+        order, groups = _result_columns(ds, header, swept)
+        status_col = order.index(header.index("case_status")) if "case_status" in header \
+            else None
         note = (f"<p>First {MAX_TABLE_ROWS} of {len(body)} cases; all are in study.csv.</p>"
                 if len(body) > MAX_TABLE_ROWS else "")
         sections.append("<h2>Results (one row per case)</h2>" + note + _grid_table(
-            [header[i] for i in keep], [[r[i] for i in keep] for r in body[:MAX_TABLE_ROWS]],
-            status_col))
+            [header[i] for i in order],
+            [[_fmt_cell(r[i]) for i in order] for r in body[:MAX_TABLE_ROWS]],
+            status_col, groups))
     sections.append(_json_block("Study file", attrs.get("study_json")))
     sections.append(_json_block("Resolved config of case 0", attrs.get("base_config_json")))
     sections.insert(1, _provenance(attrs, attrs.get("command")))
