@@ -1,4 +1,4 @@
-"""Wall time of seed 002's 13 s skier run (issue 4 sec 5: goal >= 3x faster than real time).
+"""Wall time of seed 002's 13 s skier run (the goal: at least 3x faster than real time).
 
 Prints the wall time of the settle phase and of the run, the speed factor (simulated / wall
 seconds), and the split between MuJoCo's step and the compiled per-step call.

@@ -26,7 +26,7 @@ def plot_ski(ski, path=None):
         ("thickness", 1e3, "thickness [mm]"),
         ("EI", 1.0, "EI [N m$^2$]"),
         ("GJ", 1.0, "GJ [N m$^2$]"),
-        ("mass_per_length", 1.0, "mass [kg/m]"),
+        ("mass_per_length", 1.0, "mass per length [kg/m]"),
     ]
     fig, axes = plt.subplots(len(panels), 1, figsize=(7.0, 9.0), sharex=True,
                              constrained_layout=True)

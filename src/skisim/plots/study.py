@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -326,6 +327,12 @@ def plot_study(ds, out_dir: str | Path, metrics: list[str] | None = None) -> lis
     return paths
 
 
+def _coordinate_label(ds, dim: str) -> str:
+    """"xi [m]" for a coordinate with units, the bare name for an index dimension."""
+    units = ds[dim].attrs.get("units", "") if dim in ds.coords else ""
+    return f"{dim} [{units}]" if units else dim
+
+
 def plot_run_overview(ds, path: str | Path, max_panels: int = 9) -> Path | None:
     """A generic figure of a single run's Dataset: 1-D variables as lines, 2-D as colour maps.
 
@@ -339,23 +346,24 @@ def plot_run_overview(ds, path: str | Path, max_panels: int = 9) -> Path | None:
     fig, axes = _panels(plt, len(names))
     for ax, name in zip(axes, names, strict=True):
         var = ds[name]
-        units = var.attrs.get("units", "")
-        title = var.attrs.get("long_name", name) + (f" [{units}]" if units else "")
+        values = _values(ds, name)
+        units = "deg" if _in_degrees(ds, name) else var.attrs.get("units", "")
+        title = textwrap.fill(f"{name}: {var.attrs.get('long_name', name)}"
+                              + (f" [{units}]" if units else ""), width=48)
         if var.ndim == 1:
             dim = var.dims[0]
             x = ds[dim].values if dim in ds.coords else np.arange(var.size)
-            ax.plot(x, var.values)
-            ax.set_xlabel(f"{dim} [{ds[dim].attrs.get('units', '')}]" if dim in ds.coords
-                          else dim)
+            ax.plot(x, values)
+            ax.set_xlabel(_coordinate_label(ds, dim))
         else:
             d0, d1 = var.dims
             x = ds[d0].values if d0 in ds.coords else np.arange(var.shape[0])
             y = ds[d1].values if d1 in ds.coords else np.arange(var.shape[1])
-            mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(var.values.T.astype(float)),
+            mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(values.T.astype(float)),
                                  shading="auto", cmap="viridis")
             fig.colorbar(mesh, ax=ax)
-            ax.set_xlabel(d0)
-            ax.set_ylabel(d1)
-        ax.set_title(title, fontsize="small")
+            ax.set_xlabel(_coordinate_label(ds, d0))
+            ax.set_ylabel(_coordinate_label(ds, d1))
+        ax.set_title(title, fontsize="x-small")
         ax.grid(True, alpha=0.3)
     return _save(fig, Path(path))
