@@ -161,7 +161,8 @@ def test_study_plots_show_angles_in_degrees(tmp_path, monkeypatch):
     import skisim.plots.study as study_plots
 
     captured = []
-    monkeypatch.setattr(study_plots, "_save", lambda fig, path: captured.append(fig) or path)
+    monkeypatch.setattr(study_plots, "_save",
+                        lambda fig, path, top=1.0: captured.append(fig) or path)
     angles = np.radians([15.0, 35.0, 55.0])
     ds = _study({"scenario.edge_angle": angles, "scenario.v0": np.array([1.0, 5.0])},
                 {"turn_radius_m": lambda a, v: 12.5 * np.cos(a) + 0.1 * v,
@@ -175,9 +176,10 @@ def test_study_plots_show_angles_in_degrees(tmp_path, monkeypatch):
     assert [t.get_text() for t in heat.axes[0].get_yticklabels()] == ["15", "35", "55"]
     slip_axes = [ax for ax in lines.axes if "mean_slip_angle_rad" in ax.get_ylabel()]
     assert slip_axes and slip_axes[0].get_ylabel().endswith("[deg]")
-    legend = [t.get_text() for t in lines.axes[0].get_legend().get_texts()]
-    assert legend == ["scenario.edge_angle = 15", "scenario.edge_angle = 35",
-                      "scenario.edge_angle = 55"]
+    assert all(ax.get_legend() is None for ax in lines.axes)   # one legend, outside the panels
+    legend = [t.get_text() for t in lines.legends[0].get_texts()]
+    assert legend == ["scenario.edge_angle = 15 deg", "scenario.edge_angle = 35 deg",
+                      "scenario.edge_angle = 55 deg"]
 
 
 def test_heat_map_text_colour_follows_the_cell_luminance():

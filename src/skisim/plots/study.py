@@ -139,8 +139,8 @@ def _chunks(names: list[str]) -> list[list[str]]:
     return [names[i:i + MAX_PANELS] for i in range(0, len(names), MAX_PANELS)]
 
 
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
+def _save(fig, path: Path, top: float = 1.0) -> Path:
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, top))
     fig.savefig(path, dpi=110)
     _pyplot().close(fig)
     return path
@@ -170,24 +170,26 @@ def plot_lines(ds, key: str, metrics: list[str], path: Path, group_key: str | No
     fig, axes = _panels(plt, len(metrics))
     x, names = axis_positions(_values(ds, key))
     groups = [(None, np.ones(x.shape, dtype=bool))]
+    unit = ""
     if group_key is not None:
         values = _values(ds, group_key)
         groups = [(v, values == v) for v in dict.fromkeys(values.tolist())]
+        unit = "deg" if _in_degrees(ds, group_key) else ds[group_key].attrs.get("units", "")
+        unit = f" {unit}" if unit and unit != "1" else ""
     for ax, name in zip(axes, metrics, strict=True):
         y = _values(ds, name).astype(float)
         for value, mask in groups:
             order = np.argsort(x[mask], kind="stable")
-            label = None if value is None else f"{group_key} = {value:.4g}" if isinstance(
+            label = None if value is None else f"{group_key} = {value:.4g}{unit}" if isinstance(
                 value, float) else f"{group_key} = {value}"
             ax.plot(x[mask][order], y[mask][order], marker="o", label=label)
         _categorical_ticks(ax, names)
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
         ax.grid(True, alpha=0.3)
-        if group_key is not None and len(groups) <= 8:
-            ax.legend(fontsize="x-small")
     fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: sensitivity to {key}")
-    return _save(fig, path)
+    top = _figure_legend(fig, axes[0]) if group_key is not None and len(groups) <= 8 else 1.0
+    return _save(fig, path, top)
 
 
 def plot_heatmaps(ds, keys: tuple[str, str], shape: tuple[int, int], metrics: list[str],
@@ -257,9 +259,8 @@ def plot_main_effects(ds, key: str, metrics: list[str], path: Path) -> Path:
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small")
     fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: main effect of {key}")
-    return _save(fig, path)
+    return _save(fig, path, _figure_legend(fig, axes[0]))
 
 
 def text_colour(rgba) -> str:
@@ -271,6 +272,16 @@ def text_colour(rgba) -> str:
     r, g, b = (linear(float(c)) for c in rgba[:3])
     luminance = 0.2126 * r + 0.7152 * g + 0.0722 * b
     return "black" if luminance > 0.179 else "white"
+
+
+def _figure_legend(fig, ax, ncol: int = 6) -> float:
+    """One legend for all panels (they share their lines), above them under the title, so it
+    covers no data; returns the top of the panels' area for :func:`_save` [figure fraction]."""
+    handles, labels = ax.get_legend_handles_labels()
+    height = fig.get_size_inches()[1]
+    fig.legend(handles, labels, loc="upper center", ncol=min(ncol, len(labels)),
+               bbox_to_anchor=(0.5, 1.0 - 0.4 / height), fontsize="small", frameon=False)
+    return 1.0 - 0.75 / height
 
 
 def _tick(value) -> str:
