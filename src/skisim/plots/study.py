@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -33,19 +34,64 @@ def _pyplot():
     return plt
 
 
+#: Summary entries that are inputs of the case, echoed into its summary (not results).
+INPUT_ECHOES = ("Fz_N", "My_Nm", "k_N_m3", "binding_xi_m", "ski_weight_N", "sidecut_radius_m",
+                "sidecut_depth_m", "v0_m_s", "edge_angle_rad", "stiffness_scale")
+#: Summary entries that describe the numerics or the run, not the physics.
+DIAGNOSTICS = ("iterations", "scaled_residual", "solve_time_s", "wall_time_s",
+               "wall_per_simulated", "simulated_s", "fit_start_s", "fit_end_s",
+               "turn_fit_rms_m", "turn_fit_max_m", "max_tracking_error_deg")
+
+
+def _numeric_case_variables(ds) -> list[str]:
+    return [name for name, var in ds.data_vars.items()
+            if name not in RESERVED and var.dims == ("case",) and var.dtype.kind in "fiu"]
+
+
+def _echoes_a_swept_key(ds, values: np.ndarray) -> bool:
+    """True when ``values`` equal a numeric swept key's values in every case (an input)."""
+    for key in json.loads(ds.attrs.get("swept_keys", "[]")):
+        if key in ds.coords and ds[key].dtype.kind in "fiu":
+            swept = ds[key].values.astype(float)
+            both = np.isfinite(values) & np.isfinite(swept)
+            if both.any() and np.allclose(values[both], swept[both], rtol=1e-9, atol=0.0):
+                return True
+    return False
+
+
+def classify_variables(ds) -> dict[str, list[str]]:
+    """Sort a study's numeric per-case variables into ``inputs``, ``diagnostics`` and
+    ``metrics``.
+
+    Inputs are the case's own inputs echoed into its summary (:data:`INPUT_ECHOES`, and any
+    variable equal to a swept key in every case, such as ``Fz_N`` beside ``load.Fz``);
+    diagnostics describe the solver or the run (:data:`DIAGNOSTICS`); everything else is a
+    metric, a result of the physics.
+    """
+    groups: dict[str, list[str]] = {"inputs": [], "diagnostics": [], "metrics": []}
+    for name in _numeric_case_variables(ds):
+        if name in DIAGNOSTICS:
+            groups["diagnostics"].append(name)
+        elif name in INPUT_ECHOES or _echoes_a_swept_key(ds, ds[name].values.astype(float)):
+            groups["inputs"].append(name)
+        else:
+            groups["metrics"].append(name)
+    return groups
+
+
 def numeric_metrics(ds, metrics=None) -> list[str]:
     """Numeric metrics of a study Dataset worth drawing.
 
-    With ``metrics=None``: every numeric metric with a finite value that is not the same in every
-    case (relative spread above 1e-12). With a list: those of its names that are numeric metrics.
+    With ``metrics=None``: every numeric result (not an input echo nor a solver diagnostic, see
+    :func:`classify_variables`) with a finite value that is not the same in every case
+    (relative spread above 1e-12). With a list: those of its names that are numeric per-case
+    variables, whatever their kind.
     """
+    candidates = (classify_variables(ds)["metrics"] if metrics is None else
+                  [n for n in _numeric_case_variables(ds) if n in metrics])
     names = []
-    for name, var in ds.data_vars.items():
-        if name in RESERVED or var.dims != ("case",) or var.dtype.kind not in "fiu":
-            continue
-        if metrics is not None and name not in metrics:
-            continue
-        values = var.values.astype(float)
+    for name in candidates:
+        values = ds[name].values.astype(float)
         finite = values[np.isfinite(values)]
         if finite.size == 0:
             continue
@@ -56,8 +102,20 @@ def numeric_metrics(ds, metrics=None) -> list[str]:
     return names
 
 
+def _in_degrees(ds, name: str) -> bool:
+    return ds[name].attrs.get("units", "") == "rad"
+
+
+def _values(ds, name: str) -> np.ndarray:
+    """A variable's values for drawing: radians shown in degrees."""
+    values = ds[name].values
+    if values.dtype.kind in "fiu" and _in_degrees(ds, name):
+        return np.degrees(values.astype(float))
+    return values
+
+
 def _label(ds, name: str) -> str:
-    units = ds[name].attrs.get("units", "")
+    units = "deg" if _in_degrees(ds, name) else ds[name].attrs.get("units", "")
     return f"{name} [{units}]" if units and units != "1" else name
 
 
@@ -81,8 +139,8 @@ def _chunks(names: list[str]) -> list[list[str]]:
     return [names[i:i + MAX_PANELS] for i in range(0, len(names), MAX_PANELS)]
 
 
-def _save(fig, path: Path) -> Path:
-    fig.tight_layout()
+def _save(fig, path: Path, top: float = 1.0) -> Path:
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, top))
     fig.savefig(path, dpi=110)
     _pyplot().close(fig)
     return path
@@ -110,26 +168,28 @@ def plot_lines(ds, key: str, metrics: list[str], path: Path, group_key: str | No
     """Line plots of each metric against swept ``key`` (one line per ``group_key`` value)."""
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x, names = axis_positions(ds[key].values)
+    x, names = axis_positions(_values(ds, key))
     groups = [(None, np.ones(x.shape, dtype=bool))]
+    unit = ""
     if group_key is not None:
-        values = ds[group_key].values
+        values = _values(ds, group_key)
         groups = [(v, values == v) for v in dict.fromkeys(values.tolist())]
+        unit = "deg" if _in_degrees(ds, group_key) else ds[group_key].attrs.get("units", "")
+        unit = f" {unit}" if unit and unit != "1" else ""
     for ax, name in zip(axes, metrics, strict=True):
-        y = ds[name].values.astype(float)
+        y = _values(ds, name).astype(float)
         for value, mask in groups:
             order = np.argsort(x[mask], kind="stable")
-            label = None if value is None else f"{group_key} = {value:.4g}" if isinstance(
+            label = None if value is None else f"{group_key} = {value:.4g}{unit}" if isinstance(
                 value, float) else f"{group_key} = {value}"
             ax.plot(x[mask][order], y[mask][order], marker="o", label=label)
         _categorical_ticks(ax, names)
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
         ax.grid(True, alpha=0.3)
-        if group_key is not None and len(groups) <= 8:
-            ax.legend(fontsize="x-small")
     fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: sensitivity to {key}")
-    return _save(fig, path)
+    top = _figure_legend(fig, axes[0]) if group_key is not None and len(groups) <= 8 else 1.0
+    return _save(fig, path, top)
 
 
 def plot_heatmaps(ds, keys: tuple[str, str], shape: tuple[int, int], metrics: list[str],
@@ -137,10 +197,10 @@ def plot_heatmaps(ds, keys: tuple[str, str], shape: tuple[int, int], metrics: li
     """Heat maps of each metric over a two-dimensional grid (rows: ``keys[0]``)."""
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics), width=4.6, height=3.6)
-    y_values = ds[keys[0]].values.reshape(shape)[:, 0]
-    x_values = ds[keys[1]].values.reshape(shape)[0, :]
+    y_values = _values(ds, keys[0]).reshape(shape)[:, 0]
+    x_values = _values(ds, keys[1]).reshape(shape)[0, :]
     for ax, name in zip(axes, metrics, strict=True):
-        z = ds[name].values.astype(float).reshape(shape)
+        z = _values(ds, name).astype(float).reshape(shape)
         image = ax.imshow(np.ma.masked_invalid(z), origin="lower", aspect="auto",
                           cmap="viridis", interpolation="nearest")
         ax.set_xticks(range(shape[1]), [_tick(v) for v in x_values], rotation=45,
@@ -152,8 +212,10 @@ def plot_heatmaps(ds, keys: tuple[str, str], shape: tuple[int, int], metrics: li
         fig.colorbar(image, ax=ax)
         if z.size <= 36:
             for (row, col), value in np.ndenumerate(z):
+                if not np.isfinite(value):
+                    continue
                 ax.text(col, row, _tick(value), ha="center", va="center", fontsize="x-small",
-                        color="white")
+                        color=text_colour(image.cmap(image.norm(value))))
     fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: {keys[0]} x {keys[1]}")
     return _save(fig, path)
 
@@ -162,9 +224,9 @@ def plot_scatter(ds, key: str, metrics: list[str], path: Path) -> Path:
     """Every case's metric against swept ``key`` (for samples and grids of more than 2-D)."""
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x, names = axis_positions(ds[key].values)
+    x, names = axis_positions(_values(ds, key))
     for ax, name in zip(axes, metrics, strict=True):
-        ax.plot(x, ds[name].values.astype(float), "o", alpha=0.6, markersize=4)
+        ax.plot(x, _values(ds, name).astype(float), "o", alpha=0.6, markersize=4)
         _categorical_ticks(ax, names)
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
@@ -181,10 +243,10 @@ def plot_main_effects(ds, key: str, metrics: list[str], path: Path) -> Path:
     """
     plt = _pyplot()
     fig, axes = _panels(plt, len(metrics))
-    x, names = axis_positions(ds[key].values)
+    x, names = axis_positions(_values(ds, key))
     levels = np.array(sorted(set(x.tolist())))
     for ax, name in zip(axes, metrics, strict=True):
-        y = ds[name].values.astype(float)
+        y = _values(ds, name).astype(float)
         stats = []
         for level in levels:
             values = y[(x == level) & np.isfinite(y)]
@@ -197,13 +259,33 @@ def plot_main_effects(ds, key: str, metrics: list[str], path: Path) -> Path:
         ax.set_xlabel(_label(ds, key))
         ax.set_ylabel(_label(ds, name))
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small")
     fig.suptitle(f"{ds.attrs.get('study_name', 'study')}: main effect of {key}")
-    return _save(fig, path)
+    return _save(fig, path, _figure_legend(fig, axes[0]))
+
+
+def text_colour(rgba) -> str:
+    """Black or white, whichever reads better on a cell of colour ``rgba`` (by its relative
+    luminance, WCAG 2: black on cells lighter than about 0.18)."""
+    def linear(c):
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+    r, g, b = (linear(float(c)) for c in rgba[:3])
+    luminance = 0.2126 * r + 0.7152 * g + 0.0722 * b
+    return "black" if luminance > 0.179 else "white"
+
+
+def _figure_legend(fig, ax, ncol: int = 6) -> float:
+    """One legend for all panels (they share their lines), above them under the title, so it
+    covers no data; returns the top of the panels' area for :func:`_save` [figure fraction]."""
+    handles, labels = ax.get_legend_handles_labels()
+    height = fig.get_size_inches()[1]
+    fig.legend(handles, labels, loc="upper center", ncol=min(ncol, len(labels)),
+               bbox_to_anchor=(0.5, 1.0 - 0.4 / height), fontsize="small", frameon=False)
+    return 1.0 - 0.75 / height
 
 
 def _tick(value) -> str:
-    return f"{value:.3g}" if isinstance(value, float | np.floating) else str(value)
+    return f"{value:.4g}" if isinstance(value, float | np.floating) else str(value)
 
 
 def _safe(name: str) -> str:
@@ -256,6 +338,12 @@ def plot_study(ds, out_dir: str | Path, metrics: list[str] | None = None) -> lis
     return paths
 
 
+def _coordinate_label(ds, dim: str) -> str:
+    """"xi [m]" for a coordinate with units, the bare name for an index dimension."""
+    units = ds[dim].attrs.get("units", "") if dim in ds.coords else ""
+    return f"{dim} [{units}]" if units else dim
+
+
 def plot_run_overview(ds, path: str | Path, max_panels: int = 9) -> Path | None:
     """A generic figure of a single run's Dataset: 1-D variables as lines, 2-D as colour maps.
 
@@ -269,23 +357,24 @@ def plot_run_overview(ds, path: str | Path, max_panels: int = 9) -> Path | None:
     fig, axes = _panels(plt, len(names))
     for ax, name in zip(axes, names, strict=True):
         var = ds[name]
-        units = var.attrs.get("units", "")
-        title = var.attrs.get("long_name", name) + (f" [{units}]" if units else "")
+        values = _values(ds, name)
+        units = "deg" if _in_degrees(ds, name) else var.attrs.get("units", "")
+        title = textwrap.fill(f"{name}: {var.attrs.get('long_name', name)}"
+                              + (f" [{units}]" if units else ""), width=48)
         if var.ndim == 1:
             dim = var.dims[0]
             x = ds[dim].values if dim in ds.coords else np.arange(var.size)
-            ax.plot(x, var.values)
-            ax.set_xlabel(f"{dim} [{ds[dim].attrs.get('units', '')}]" if dim in ds.coords
-                          else dim)
+            ax.plot(x, values)
+            ax.set_xlabel(_coordinate_label(ds, dim))
         else:
             d0, d1 = var.dims
             x = ds[d0].values if d0 in ds.coords else np.arange(var.shape[0])
             y = ds[d1].values if d1 in ds.coords else np.arange(var.shape[1])
-            mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(var.values.T.astype(float)),
+            mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(values.T.astype(float)),
                                  shading="auto", cmap="viridis")
             fig.colorbar(mesh, ax=ax)
-            ax.set_xlabel(d0)
-            ax.set_ylabel(d1)
-        ax.set_title(title, fontsize="small")
+            ax.set_xlabel(_coordinate_label(ds, d0))
+            ax.set_ylabel(_coordinate_label(ds, d1))
+        ax.set_title(title, fontsize="x-small")
         ax.grid(True, alpha=0.3)
     return _save(fig, Path(path))
