@@ -15,7 +15,7 @@ import importlib
 import sys
 
 #: The subcommand modules, in the order of ``skisim --help``.
-COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", "report")
+COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", "report", "bench")
 
 
 def _load_commands() -> list:

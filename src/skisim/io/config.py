@@ -96,7 +96,8 @@ __all__ = [
 META_KEYS = ("title", "description")
 
 #: Modules imported on demand because they register sections (skipped while they do not exist).
-SECTION_MODULES: tuple[str, ...] = ("skisim.io.dynamics_config", "skisim.io.skier_config")
+SECTION_MODULES: tuple[str, ...] = ("skisim.io.dynamics_config", "skisim.io.skier_config",
+                                    "skisim.io.bench_config")
 
 
 class ConfigError(SpecError):

@@ -1,0 +1,119 @@
+"""Figures of the virtual workbench: bench lines, calibration fits, carving curves, comparisons."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import figure_module, finish
+
+_BENDING = (("three_point", "three-point bending"), ("cantilever_fore", "cantilever, forebody"),
+            ("cantilever_aft", "cantilever, afterbody"))
+_TORSION = (("torsion_fore", "torsion, forebody"), ("torsion_aft", "torsion, afterbody"))
+
+
+def _bench_marks(ax, geometry: dict, test: str) -> None:
+    """Supports (triangles), clamp (grey band) and the load point (arrow) of one test."""
+    if test == "three_point":
+        for x in geometry["supports_xi_m"]:
+            ax.plot([x], [0.0], marker="^", color="k", ms=8, zorder=5)
+        load_xi = geometry["center_load_xi_m"]
+    else:
+        ax.axvspan(*geometry["clamp_xi_m"], color="0.85", zorder=0)
+        load_xi = geometry["forebody_load_xi_m" if test.endswith("fore") else
+                           "afterbody_load_xi_m"]
+    ax.axvline(load_xi, color="C3", lw=0.8, ls="--")
+
+
+def plot_bench(lines, geometry: dict, summary: dict, path=None):
+    """Deflection lines of the bending tests and rotation lines of the torsion tests.
+
+    Parameters
+    ----------
+    lines : mapping or xarray.Dataset
+        ``xi`` [m] and one line per test: deflection [m] (``three_point``, ``cantilever_fore``,
+        ``cantilever_aft``) and rotation [rad] (``torsion_fore``, ``torsion_aft``).
+    geometry : dict
+        The bench geometry under the pinned keys (``supports_xi_m``, ``clamp_xi_m``, ...).
+    summary : dict
+        The bench numbers (spring constants, balance, torsional stiffnesses) for the legends.
+    path : str or os.PathLike, optional
+        Write the PNG there and close the figure.
+    """
+    plt = figure_module()
+    xi = np.asarray(lines["xi"])
+    fig, axes = plt.subplots(2, 1, figsize=(7.5, 6.5), sharex=True, constrained_layout=True)
+    keys = {"three_point": "center_stiffness_N_per_m",
+            "cantilever_fore": "forebody_stiffness_N_per_m",
+            "cantilever_aft": "afterbody_stiffness_N_per_m",
+            "torsion_fore": "forebody_torsion_N_m_per_rad",
+            "torsion_aft": "afterbody_torsion_N_m_per_rad"}
+    for i, (test, label) in enumerate(_BENDING):
+        if test not in lines:
+            continue
+        value = summary.get(keys[test])
+        text = f"{label}: {value:.4g} N/m" if value is not None else label
+        axes[0].plot(xi, np.asarray(lines[test]) * 1e3, color=f"C{i}", label=text)
+        _bench_marks(axes[0], geometry, test)
+    axes[0].set_ylabel("deflection in the load direction [mm]")
+    axes[0].invert_yaxis()
+    for i, (test, label) in enumerate(_TORSION):
+        if test not in lines:
+            continue
+        value = summary.get(keys[test])
+        text = f"{label}: {value:.4g} N m/rad" if value is not None else label
+        axes[1].plot(xi, np.degrees(np.asarray(lines[test])), color=f"C{i + 3}", label=text)
+        _bench_marks(axes[1], geometry, test)
+    axes[1].set_ylabel("rotation [deg]")
+    axes[1].set_xlabel("xi, distance from the tail end [m]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    balance = summary.get("balance")
+    title = "Virtual bench (linear; triangles: supports, grey: clamp, dashed: load points)"
+    if balance is not None:
+        title += f"\nbalance afterbody/forebody = {balance:.3f}"
+    axes[0].set_title(title, fontsize=9)
+    return finish(fig, path)
+
+
+def plot_carving_curve(curve: dict, path=None, label: str | None = None):
+    """Carved and Howe radius, Mx, peak pressure and contact length against the edge angle.
+
+    Parameters
+    ----------
+    curve : dict
+        Arrays ``edge_angle_deg`` [deg], ``carved_radius_m`` [m], ``howe_radius_m`` [m],
+        ``Mx_Nm`` [N m], ``peak_pressure_Pa`` [Pa], ``contact_length_m`` [m] (several curves:
+        a list of such dicts with ``label``).
+    path : str or os.PathLike, optional
+        Write the PNG there and close the figure.
+    label : str, optional
+        Legend of a single curve.
+    """
+    plt = figure_module()
+    curves = curve if isinstance(curve, list | tuple) else [dict(curve, label=label)]
+    fig, axes = plt.subplots(2, 2, figsize=(9.0, 6.5), sharex=True, constrained_layout=True)
+    for i, c in enumerate(curves):
+        a = np.asarray(c["edge_angle_deg"])
+        name = c.get("label")
+        axes[0, 0].plot(a, c["carved_radius_m"], "o-", color=f"C{i}", ms=3,
+                        label=f"{name}: carved" if name else "carved")
+        axes[0, 0].plot(a, c["howe_radius_m"], "--", color=f"C{i}",
+                        label=f"{name}: Howe r_s cos(theta)" if name else "Howe r_s cos(theta)")
+        axes[0, 1].plot(a, c["Mx_Nm"], "o-", color=f"C{i}", ms=3, label=name)
+        axes[1, 0].plot(a, np.asarray(c["peak_pressure_Pa"]) * 1e-3, "o-", color=f"C{i}", ms=3,
+                        label=name)
+        axes[1, 1].plot(a, c["contact_length_m"], "o-", color=f"C{i}", ms=3, label=name)
+    axes[0, 0].set_ylabel("radius [m]")
+    axes[0, 0].set_yscale("log")
+    axes[0, 1].set_ylabel("Mx needed [N m]")
+    axes[1, 0].set_ylabel("peak pressure [kPa]")
+    axes[1, 1].set_ylabel("contact length [m]")
+    for ax in axes.ravel():
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    for ax in axes[1]:
+        ax.set_xlabel("edge angle [deg]")
+    axes[0, 0].set_title("Carving curve (static, seed 000 model)", fontsize=9)
+    return finish(fig, path)
