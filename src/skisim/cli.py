@@ -15,7 +15,8 @@ import importlib
 import sys
 
 #: The subcommand modules, in the order of ``skisim --help``.
-COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", "report", "bench")
+COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", "report", "bench",
+                   "carve")
 
 
 def _load_commands() -> list:

@@ -1,0 +1,92 @@
+"""The carving curve of a ski: the static solution (seed 000 model) over a range of edge angles.
+
+For each edge angle the static solver (:func:`skisim.statics.solve_pressure`, prescribed edge
+angle) gives the moment Mx that holds the ski at that angle, the pressure under it, the contact
+length and area, and the radius of the loaded edge projected on the snow (the carved radius),
+beside Howe's radius r_s cos(theta) of the undeformed sidecut.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from skisim.specs import Ski, Snow, SpecError, StaticLoad
+
+__all__ = ["CURVE_KEYS", "DEFAULT_EDGE_ANGLES_DEG", "carving_curve"]
+
+#: 16 edge angles from 5 to 80 deg. [deg]
+DEFAULT_EDGE_ANGLES_DEG = tuple(float(a) for a in np.linspace(5.0, 80.0, 16))
+
+#: The arrays of a carving curve (keys of the pressure summary, in its units).
+CURVE_KEYS = ("carved_radius_m", "howe_radius_m", "Mx_Nm", "peak_pressure_Pa",
+              "contact_length_m", "contact_area_m2", "max_penetration_m")
+
+
+def _solve_edged(ski: Ski, snow: Snow, load: StaticLoad, solver) -> dict:
+    """The one call of the static solver (the place to pass a warm start once
+    ``solve_pressure`` takes one): the summary dict of one prescribed-edge-angle solve."""
+    from skisim.statics import pressure_summary, solve_pressure
+
+    return pressure_summary(solve_pressure(ski, snow, load, solver))
+
+
+def carving_curve(ski: Ski, snow: Snow, Fz: float, My: float = 0.0, edge_angles_deg=None,
+                  binding_xi: float | None = None, plate_length: float = 0.30,
+                  solver=None) -> dict:
+    """Static results over a range of edge angles at one Fz, My and snow.
+
+    Parameters
+    ----------
+    ski : Ski
+        The ski.
+    snow : Snow
+        Uses ``snow.k``. [N/m^3]
+    Fz : float
+        Normal force at the binding. [N]
+    My : float
+        Pitching moment at the binding. [N m]
+    edge_angles_deg : array, optional
+        Edge angles at the binding, each in (0, 90). [deg]  Default: 5, 10, ..., 80.
+    binding_xi : float, optional
+        Mounting point from the tail end (default: the solver's). [m]
+    plate_length : float
+        Length of the binding plate spreading the load. [m]
+    solver : skisim.statics.PressureSolver, optional
+        Numerical settings.
+
+    Returns
+    -------
+    dict
+        ``edge_angle_deg`` [deg] and one array per key of :data:`CURVE_KEYS` (SI units as in the
+        key names), plus ``solve_time_s`` [s] for the whole curve.
+
+    Raises
+    ------
+    SpecError
+        An edge angle outside (0, 90) deg, or a load the snow cannot carry.
+    SolverError
+        The static solver failed at one angle (the message names it).
+    """
+    import time
+
+    angles = np.asarray(DEFAULT_EDGE_ANGLES_DEG if edge_angles_deg is None else edge_angles_deg,
+                        dtype=float).ravel()
+    if angles.size == 0 or not np.all(np.isfinite(angles)) or np.any(
+            (angles <= 0) | (angles >= 90)):
+        raise SpecError("edge_angles_deg", angles, "need one or more angles in (0, 90) deg")
+    t0 = time.perf_counter()
+    rows = []
+    for angle in angles:
+        load = StaticLoad(Fz=Fz, My=My, edge_angle=math.radians(angle), binding_xi=binding_xi,
+                          plate_length=plate_length)
+        try:
+            rows.append(_solve_edged(ski, snow, load, solver))
+        except RuntimeError as exc:  # SolverError: say at which angle, keep the class
+            raise type(exc)(f"carving curve at edge angle {angle:g} deg: {exc}") from exc
+    curve = {"edge_angle_deg": angles}
+    for key in CURVE_KEYS:
+        curve[key] = np.array([row[key] for row in rows], dtype=float)
+    curve["solve_time_s"] = time.perf_counter() - t0
+    return curve
