@@ -16,7 +16,7 @@ import sys
 
 #: The subcommand modules, in the order of ``skisim --help``.
 COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", "report", "bench",
-                   "carve")
+                   "calibrate", "carve")
 
 
 def _load_commands() -> list:

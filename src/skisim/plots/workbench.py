@@ -117,3 +117,72 @@ def plot_carving_curve(curve: dict, path=None, label: str | None = None):
         ax.set_xlabel("edge angle [deg]")
     axes[0, 0].set_title("Carving curve (static, seed 000 model)", fontsize=9)
     return finish(fig, path)
+
+
+def plot_calibration(fits: dict, reference: dict | None = None, path=None):
+    """Fitted EI and GJ with their two-sigma bands; nodes the data do not see are marked.
+
+    Parameters
+    ----------
+    fits : dict
+        Per kind ("EI", "GJ"): ``nodes`` [m], ``stiffness`` [N m^2], ``band`` [N m^2] (one
+        sigma) and ``seen`` (bool per node).
+    reference : dict, optional
+        ``xi`` [m] and ``EI``/``GJ`` [N m^2] of a reference ski (the template's tables).
+    path : str or os.PathLike, optional
+        Write the PNG there and close the figure.
+    """
+    plt = figure_module()
+    kinds = [k for k in ("EI", "GJ") if k in fits]
+    fig, axes = plt.subplots(len(kinds), 1, figsize=(7.5, 3.2 * len(kinds)), sharex=True,
+                             constrained_layout=True, squeeze=False)
+    for ax, kind in zip(axes[:, 0], kinds, strict=True):
+        fit = fits[kind]
+        x, s, band = (np.asarray(fit[k], dtype=float) for k in ("nodes", "stiffness", "band"))
+        seen = np.asarray(fit["seen"], dtype=bool)
+        ax.fill_between(x, s - 2 * band, s + 2 * band, color="C0", alpha=0.25,
+                        label="fit +- 2 sigma")
+        ax.plot(x, s, color="C0", lw=1.5, label=f"{kind} fitted")
+        ax.plot(x[~seen], s[~seen], "x", color="C3", label="not seen by the data")
+        if reference is not None and kind in reference:
+            ax.plot(reference["xi"], reference[kind], "--", color="k", lw=1,
+                    label=f"{kind} of the --ski tables")
+        ax.set_ylabel(f"{kind} [N m$^2$]")
+        ax.set_ylim(0, 1.3 * float(np.max(s[seen] if seen.any() else s)))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1, 0].set_xlabel("xi, distance from the tail end [m]")
+    axes[0, 0].set_title("Calibration from bench readings (GCV-regularised least squares)",
+                         fontsize=9)
+    return finish(fig, path)
+
+
+def plot_residuals(station_xi, relative_residual, tests, path=None):
+    """Relative residuals (reading - model) / reading of every bench reading, by test.
+
+    Parameters
+    ----------
+    station_xi : array
+        Station of each reading. [m]
+    relative_residual : array
+        (value - model) / max(|value|, floor) of each reading. [-]
+    tests : array of str
+        The test of each reading.
+    path : str or os.PathLike, optional
+        Write the PNG there and close the figure.
+    """
+    plt = figure_module()
+    station_xi, relative_residual = np.asarray(station_xi), np.asarray(relative_residual)
+    tests = np.asarray(tests, dtype=str)
+    fig, ax = plt.subplots(figsize=(7.5, 3.8), constrained_layout=True)
+    for i, name in enumerate(dict.fromkeys(tests)):
+        sel = tests == name
+        ax.plot(station_xi[sel], 100 * relative_residual[sel], ".", ms=4, color=f"C{i}",
+                label=name)
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xlabel("station xi [m]")
+    ax.set_ylabel("residual / reading [%]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Calibration residuals", fontsize=9)
+    return finish(fig, path)

@@ -1,0 +1,221 @@
+"""``skisim calibrate MEASUREMENTS.csv --ski SKI.toml``: EI(xi) and GJ(xi) fitted to bench
+readings, written as a ``[ski.table]`` config every command accepts.
+
+CSV format (pinned; one row per reading, ``#`` lines are comments)::
+
+    test,load_xi_m,load,station_xi_m,value
+
+``test``: three_point, cantilever_fore, cantilever_aft, torsion_fore, torsion_aft; ``load`` in N
+(N m for torsion); ``value`` the deflection in the load's direction [m] at the station (rotation
+[rad] for torsion). The bench geometry (supports, clamp) is ``[bench]`` of ``--bench`` (else of
+``--ski``, else the defaults).
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from . import _common
+
+#: The pinned CSV columns.
+CSV_COLUMNS = ("test", "load_xi_m", "load", "station_xi_m", "value")
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "calibrate", help="fit EI(xi) and GJ(xi) to bench measurements (CSV)",
+        description="Regularised least squares in the compliances 1/EI and 1/GJ on a hat-"
+                    "function basis, the weight chosen by generalised cross-validation, bands "
+                    "from the posterior covariance. --out DIR writes calibrated_ski.toml "
+                    "([ski.table] with the plan form of --ski and the [bench] used), "
+                    "calibration.json, calibration.png and residuals.png. Only what the bench "
+                    "sees is identified: beyond the outermost load points, and under the clamp "
+                    "for the cantilever/torsion tests, the smoothness prior alone holds the fit "
+                    "(wide bands, 'seen' false).")
+    parser.add_argument("measurements", metavar="MEASUREMENTS.csv",
+                        help="bench readings: " + ",".join(CSV_COLUMNS))
+    parser.add_argument("--ski", required=True, metavar="SKI.toml",
+                        help="config whose [ski] gives the plan form (stations, widths, mass, "
+                             "camber, contact points)")
+    parser.add_argument("--bench", metavar="BENCH.toml", default=None,
+                        help="config whose [bench] is the geometry of the readings "
+                             "(default: [bench] of --ski, else the defaults)")
+    parser.add_argument("--nodes", type=int, default=41,
+                        help="nodes of the compliance basis over the ski (default: 41)")
+    _common.add_set_option(parser)
+    _common.add_json_option(parser)
+    _common.add_out_option(parser, help="directory for the calibrated ski and the figures")
+    _common.add_debug_option(parser)
+    return parser
+
+
+def read_measurements(path) -> tuple[dict, list[int]]:
+    """The columns of a measurement CSV and the file line of each row.
+
+    Raises
+    ------
+    SpecError
+        A missing file, a wrong header, or a cell that is not a number (naming the line and
+        the column).
+    """
+    from skisim.specs import SpecError
+
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SpecError("measurements", str(path), "file not found") from None
+    except OSError as exc:
+        raise SpecError("measurements", str(path), f"cannot be read ({exc.strerror})") from None
+    lines = [(i, line) for i, line in enumerate(text.splitlines(), start=1)
+             if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
+        raise SpecError("measurements", str(path), "holds no header and no rows")
+    reader = csv.reader([line for _, line in lines])
+    header = [h.strip() for h in next(reader)]
+    if sorted(header) != sorted(CSV_COLUMNS):
+        raise SpecError(f"{path.name} line {lines[0][0]}", ",".join(header),
+                        "the header must name the columns " + ",".join(CSV_COLUMNS))
+    columns = {c: [] for c in CSV_COLUMNS}
+    numbers = []
+    for (line_no, _), cells in zip(lines[1:], reader, strict=True):
+        if len(cells) != len(header):
+            raise SpecError(f"{path.name} row {line_no}", ",".join(cells),
+                            f"must have {len(header)} cells ({','.join(header)})")
+        for name, cell in zip(header, cells, strict=True):
+            cell = cell.strip()
+            if name == "test":
+                columns[name].append(cell)
+                continue
+            try:
+                columns[name].append(float(cell))
+            except ValueError:
+                raise SpecError(f"{path.name} row {line_no}, column {name}", cell,
+                                "must be a number (SI units: m, N, N m, rad)") from None
+        numbers.append(line_no)
+    return columns, numbers
+
+
+def format_toml_value(value) -> str:
+    """A TOML literal of a float, string or array of floats (repr: exact round trip)."""
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, list | tuple | np.ndarray):
+        items = [repr(float(v)) for v in value]
+        rows = [", ".join(items[i:i + 6]) for i in range(0, len(items), 6)]
+        return "[\n    " + ",\n    ".join(rows) + ",\n]"
+    return repr(float(value))
+
+
+def ski_table_toml(ski, geometry, comments=()) -> str:
+    """The ski as a ``[ski.table]`` config with the ``[bench]`` geometry (SI units)."""
+    lines = [f"# {c}" for c in comments]
+    lines += [f"title = {format_toml_value(ski.name + ' (skisim calibrate)')}", "",
+              "[ski]", f"name = {format_toml_value(ski.name)}", "", "[ski.table]"]
+    for name in ("xi", "width", "EI", "GJ", "mass_per_length", "thickness", "camber",
+                 "centroid_height"):
+        lines.append(f"{name} = {format_toml_value(getattr(ski, name))}")
+    lines.append(f"tail_contact_xi = {format_toml_value(ski.tail_contact_xi)}")
+    lines.append(f"shovel_contact_xi = {format_toml_value(ski.shovel_contact_xi)}")
+    lines += ["", "[bench]"]
+    lines += [f"supports_xi = {format_toml_value(list(geometry.supports_xi))}",
+              f"center_load_xi = {format_toml_value(geometry.center_load_xi)}",
+              f"clamp_xi = {format_toml_value(list(geometry.clamp_xi))}",
+              f"forebody_load_xi = {format_toml_value(geometry.forebody_load_xi)}",
+              f"afterbody_load_xi = {format_toml_value(geometry.afterbody_load_xi)}",
+              f"load = {format_toml_value(geometry.load)}",
+              f"torque = {format_toml_value(geometry.torque)}"]
+    return "\n".join(lines) + "\n"
+
+
+def write_measurements_csv(measurements: dict, path, header_comments=()) -> Path:
+    """Write a measurement table in the pinned CSV format (``#`` comment lines first)."""
+    path = Path(path)
+    rows = [f"# {c}" for c in header_comments] + [",".join(CSV_COLUMNS)]
+    for i in range(len(measurements["test"])):
+        rows.append(",".join([str(measurements["test"][i])] + [
+            repr(float(measurements[c][i])) for c in CSV_COLUMNS[1:]]))
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    return path
+
+
+def calibrate_from_files(measurements_path, ski_path, bench_path=None, overrides=(),
+                         n_nodes: int = 41):
+    """Read the CSV and the configs, run the calibration: (calibration, geometry, data)."""
+    from skisim.io.config import load_config
+    from skisim.workbench.calibrate import calibrate
+
+    from .bench import ski_and_geometry
+
+    cfg = load_config(ski_path, overrides, command="calibrate")
+    if bench_path is not None:
+        cfg["bench"] = load_config(bench_path, command="calibrate")["bench"]
+    template, geometry = ski_and_geometry(cfg)
+    data, rows = read_measurements(measurements_path)
+    result = calibrate(data, template, geometry, n_nodes=n_nodes, rows=rows,
+                       source=Path(measurements_path).name)
+    return result, geometry, data, template
+
+
+def write_calibration(result, geometry, data, template, out) -> list:
+    """calibrated_ski.toml, calibration.json and the two figures into ``out``."""
+    from skisim.io.results import write_json
+    from skisim.plots.workbench import plot_calibration, plot_residuals
+
+    out = _common.out_dir(out)
+    comments = [result.ski.provenance, f"regularisation: {result.rule}",
+                "EI/GJ beyond the outermost load points (and GJ under the clamp) are held by "
+                "the smoothness prior only: see calibration.json *_seen and *_band_Nm2"]
+    toml_path = out / "calibrated_ski.toml"
+    toml_path.write_text(ski_table_toml(result.ski, geometry, comments), encoding="utf-8")
+    fits, residual_x, residual_r, residual_t = {}, [], [], []
+    tests = np.asarray(data["test"], dtype=str)
+    for kind, names in (("EI", ("three_point", "cantilever_fore", "cantilever_aft")),
+                        ("GJ", ("torsion_fore", "torsion_aft"))):
+        fit = getattr(result, kind)
+        if fit is None:
+            continue
+        fits[kind] = {"nodes": fit.nodes, "stiffness": fit.stiffness, "band": fit.band,
+                      "seen": fit.seen}
+        mask = np.isin(tests, names)
+        residual_x.append(np.asarray(data["station_xi_m"], dtype=float)[mask])
+        residual_r.append(fit.relative_residuals)
+        residual_t.append(tests[mask])
+    reference = {"xi": template.xi, "EI": template.EI, "GJ": template.GJ}
+    return [toml_path, write_json(result.summary(), out / "calibration.json"),
+            plot_calibration(fits, reference, out / "calibration.png"),
+            plot_residuals(np.concatenate(residual_x), np.concatenate(residual_r),
+                           np.concatenate(residual_t), out / "residuals.png")]
+
+
+def run(args) -> int:
+    result, geometry, data, template = calibrate_from_files(
+        args.measurements, args.ski, args.bench, args.overrides, args.nodes)
+    paths = write_calibration(result, geometry, data, template, args.out) if args.out else []
+    summary = result.summary()
+    if args.json:
+        _common.emit_json(summary)
+        return 0
+    rows = [("readings", len(data["test"])), ("rule", result.rule)]
+    for kind in ("EI", "GJ"):
+        fit = getattr(result, kind)
+        if fit is None:
+            continue
+        seen = fit.seen
+        rows += [(f"{kind} readings", fit.n_measurements),
+                 (f"{kind} regularisation weight", fit.regularisation),
+                 (f"{kind} rms residual / reading", fit.rms_relative_residual),
+                 (f"{kind} range seen [N m^2]", [float(fit.stiffness[seen].min()),
+                                                 float(fit.stiffness[seen].max())]),
+                 (f"{kind} largest band seen [%]",
+                  float(100 * np.max(fit.band[seen] / fit.stiffness[seen])))]
+    _common.print_table(rows, title=f"Calibration of {template.name} (GCV-regularised least "
+                        "squares in the compliances)")
+    for path in paths:
+        print(f"  wrote {path}")
+    if not args.out:
+        print("  (no --out: nothing written)")
+    return 0
