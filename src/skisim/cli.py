@@ -16,7 +16,7 @@ import sys
 
 #: The subcommand modules, in the order of ``skisim --help``.
 COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", "report", "bench",
-                   "calibrate", "carve")
+                   "calibrate", "carve", "compare")
 
 
 def _load_commands() -> list:

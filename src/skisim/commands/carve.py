@@ -36,21 +36,27 @@ def register(subparsers):
     return parser
 
 
+def load_keys(cfg: dict) -> dict:
+    """Fz [N], My [N m], binding_xi [m], plate_length [m] of a config's ``[load]`` (its Mx or
+    edge_angle is not used; missing keys: the StaticLoad defaults)."""
+    from skisim.specs import StaticLoad
+
+    default = StaticLoad(edge_angle=0.0)
+    load = dict(cfg.get("load") or {})
+    return {"Fz": load.get("Fz", default.Fz), "My": load.get("My", default.My),
+            "binding_xi": load.get("binding_xi"),
+            "plate_length": load.get("plate_length", default.plate_length)}
+
+
 def curve_from_config(cfg: dict, edge_angles_deg=None) -> dict:
     """The carving curve of a resolved config (``api.build_ski``/``build_snow``/``build_solver``
     are the calls the integrator may switch)."""
     from skisim import api
-    from skisim.specs import StaticLoad
     from skisim.workbench.carve import carving_curve
 
-    default = StaticLoad(edge_angle=0.0)
-    load = dict(cfg.get("load") or {})
-    return carving_curve(
-        api.build_ski(cfg), api.build_snow(cfg), Fz=load.get("Fz", default.Fz),
-        My=load.get("My", default.My), edge_angles_deg=edge_angles_deg,
-        binding_xi=load.get("binding_xi"), plate_length=load.get("plate_length",
-                                                                 default.plate_length),
-        solver=api.build_solver(cfg))
+    return carving_curve(api.build_ski(cfg), api.build_snow(cfg),
+                         edge_angles_deg=edge_angles_deg, solver=api.build_solver(cfg),
+                         **load_keys(cfg))
 
 
 def print_curve(curve: dict, title: str, stream=None) -> None:

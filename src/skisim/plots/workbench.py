@@ -186,3 +186,31 @@ def plot_residuals(station_xi, relative_residual, tests, path=None):
     ax.legend(fontsize=8)
     ax.set_title("Calibration residuals", fontsize=9)
     return finish(fig, path)
+
+
+def plot_designs(designs, path=None):
+    """Plan form (half widths), EI and GJ of several designs along the ski.
+
+    Parameters
+    ----------
+    designs : list of dict
+        Each with ``label``, ``xi`` [m], ``width`` [m], ``EI`` [N m^2], ``GJ`` [N m^2].
+    path : str or os.PathLike, optional
+        Write the PNG there and close the figure.
+    """
+    plt = figure_module()
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 8.0), sharex=True, constrained_layout=True)
+    for i, d in enumerate(designs):
+        xi, half = np.asarray(d["xi"]), np.asarray(d["width"]) / 2 * 1e3
+        axes[0].plot(xi, half, color=f"C{i}", label=d["label"])
+        axes[0].plot(xi, -half, color=f"C{i}")
+        axes[1].plot(xi, d["EI"], color=f"C{i}", label=d["label"])
+        axes[2].plot(xi, d["GJ"], color=f"C{i}", label=d["label"])
+    for ax, label in zip(axes, ("plan form: +- half width [mm]", "EI [N m$^2$]",
+                                "GJ [N m$^2$]"), strict=True):
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1].set_xlabel("xi, distance from the tail end [m]")
+    axes[0].set_title("Designs side by side", fontsize=9)
+    return finish(fig, path)

@@ -12,15 +12,18 @@ value = G u. With relative weights w_i = 1 / max(|value_i|, floor) (the noise of
 is taken as proportional to it, with a floor of 5 % of the largest reading of its test) the fit
 minimises
 
-    || W (G u - value) ||^2 + lambda || D2 u ||^2,     u >= 0,
+    || W (G u - value) ||^2 + lambda || D2 u / u_p ||^2,     u >= 1e-6,
 
-with D2 the second difference. The weight lambda is the minimiser of the generalised
-cross-validation function GCV(lambda) = n RSS / (n - tr H)^2 over a log grid (H the influence
-matrix of the unconstrained fit). Uncertainty: the posterior covariance
-sigma^2 (A^T A + lambda D2^T D2)^-1 with A = W G and sigma^2 = RSS / (n - tr H), propagated to
-EI = 1 / c by the delta rule. Where the data see nothing (beyond the outermost load points, under
-the clamp for the cantilever and torsion tests) only the smoothness prior holds the compliance:
-the bands widen there and ``seen`` is False.
+with D2 the second difference and u_p a pilot fit (plain D2 penalty, same rule), so that the
+penalty acts on the relative curvature c'' / c and treats the stiff middle and the soft ends
+alike. The weight lambda minimises the modified generalised cross-validation function
+GCV(lambda) = n RSS / (n - 1.4 tr H)^2 over a log grid (H the influence matrix of the
+unconstrained fit; only weights with a positive unconstrained compliance qualify; the factor 1.4
+guards against the undersmoothing plain GCV shows on some data sets). Uncertainty: the posterior
+covariance sigma^2 (A^T A + lambda P^T P)^-1 with A = W G, P the penalty matrix and
+sigma^2 = RSS / (n - tr H), propagated to EI = 1 / c by the delta rule. Where the data see
+nothing (beyond the outermost load points, under the clamp for the cantilever and torsion tests)
+only the smoothness prior holds the compliance: the bands widen there and ``seen`` is False.
 """
 
 from __future__ import annotations
@@ -49,6 +52,9 @@ COLUMNS = ("test", "load_xi_m", "load", "station_xi_m", "value")
 WEIGHT_FLOOR = 0.05
 #: Lower bound of the compliance relative to the best constant one (a finite stiffness).
 LOWER_COMPLIANCE = 1e-6
+#: Factor on tr H in the modified GCV (gamma = 1.4: guards against the undersmoothing that
+#: plain GCV, gamma = 1, shows in a fraction of data sets).
+GCV_GAMMA = 1.4
 #: Log10 grid of the regularisation weight searched by GCV.
 LAMBDA_GRID = np.logspace(-10, 4, 57)
 
@@ -115,7 +121,8 @@ class Calibration:
     EI: StiffnessFit | None
     GJ: StiffnessFit | None
     ski: Ski
-    rule: str = "generalised cross-validation (GCV) over lambda = 1e-10 ... 1e4"
+    rule: str = ("modified generalised cross-validation, GCV = n RSS / (n - 1.4 tr H)^2, over "
+                 "lambda = 1e-10 ... 1e4")
 
     def summary(self) -> dict:
         """Scalars and node arrays of the fits (JSON-ready)."""
@@ -200,7 +207,7 @@ def check_measurements(measurements: dict, geometry: BenchGeometry, length: floa
 
 
 def synthetic_measurements(ski: Ski, geometry: BenchGeometry, noise: float = 0.01,
-                           seed: int = 12, n_stations: int = 17, n_loads: int = 7) -> dict:
+                           seed: int = 12, n_stations: int = 33, n_loads: int = 11) -> dict:
     """Bench readings of ``ski`` with multiplicative Gaussian noise (a synthetic data set).
 
     Three-point: ``n_loads`` load positions over the middle 70 % of the span, ``n_stations``
@@ -279,7 +286,7 @@ def _design(measurements: dict, geometry: BenchGeometry, tests, nodes, breaks) -
 
 
 def _gcv_choice(A, y, D) -> tuple[float, float, float]:
-    """(lambda, trace of H, RSS) minimising GCV(lambda) = n RSS / (n - tr H)^2 on the grid,
+    """(lambda, trace of H, RSS) minimising GCV(lambda) = n RSS / (n - gamma tr H)^2 on the grid,
     among the weights whose unconstrained compliance is positive everywhere (a fit with a
     negative compliance is noise, not a ski)."""
     n = y.size
@@ -293,9 +300,9 @@ def _gcv_choice(A, y, D) -> tuple[float, float, float]:
         u = M[:, 0]
         trace = float(np.trace(M[:, 1:]))  # tr H = tr (A^T A + lambda D^T D)^-1 A^T A
         rss = float(np.sum((A @ u - y) ** 2))
-        if n - trace <= 0.5 or np.min(u) <= 0:
+        if n - GCV_GAMMA * trace <= 0.5 or np.min(u) <= 0:
             continue
-        score = n * rss / (n - trace) ** 2
+        score = n * rss / (n - GCV_GAMMA * trace) ** 2
         if best is None or score < best[0]:
             best = (score, float(lam), trace, rss)
     if best is None:

@@ -14,7 +14,7 @@ import numpy as np
 
 from skisim.specs import Ski, Snow, SpecError, StaticLoad
 
-__all__ = ["CURVE_KEYS", "DEFAULT_EDGE_ANGLES_DEG", "carving_curve"]
+__all__ = ["CURVE_KEYS", "DEFAULT_EDGE_ANGLES_DEG", "carving_curve", "edged_load", "pressure_at"]
 
 #: 16 edge angles from 5 to 80 deg. [deg]
 DEFAULT_EDGE_ANGLES_DEG = tuple(float(a) for a in np.linspace(5.0, 80.0, 16))
@@ -24,12 +24,25 @@ CURVE_KEYS = ("carved_radius_m", "howe_radius_m", "Mx_Nm", "peak_pressure_Pa",
               "contact_length_m", "contact_area_m2", "max_penetration_m")
 
 
-def _solve_edged(ski: Ski, snow: Snow, load: StaticLoad, solver) -> dict:
+def _solve_edged(ski: Ski, snow: Snow, load: StaticLoad, solver):
     """The one call of the static solver (the place to pass a warm start once
-    ``solve_pressure`` takes one): the summary dict of one prescribed-edge-angle solve."""
-    from skisim.statics import pressure_summary, solve_pressure
+    ``solve_pressure`` takes one): the Dataset of one prescribed-edge-angle solve."""
+    from skisim.statics import solve_pressure
 
-    return pressure_summary(solve_pressure(ski, snow, load, solver))
+    return solve_pressure(ski, snow, load, solver)
+
+
+def edged_load(Fz: float, My: float, edge_angle_deg: float, binding_xi: float | None = None,
+               plate_length: float = 0.30) -> StaticLoad:
+    """The static load at a prescribed edge angle [deg] (Fz [N], My [N m], binding_xi [m],
+    plate_length [m])."""
+    return StaticLoad(Fz=Fz, My=My, edge_angle=math.radians(edge_angle_deg),
+                      binding_xi=binding_xi, plate_length=plate_length)
+
+
+def pressure_at(ski: Ski, snow: Snow, load: StaticLoad, solver=None):
+    """The full static solution (xarray Dataset: pressure map, lines) at one load."""
+    return _solve_edged(ski, snow, load, solver)
 
 
 def carving_curve(ski: Ski, snow: Snow, Fz: float, My: float = 0.0, edge_angles_deg=None,
@@ -78,11 +91,12 @@ def carving_curve(ski: Ski, snow: Snow, Fz: float, My: float = 0.0, edge_angles_
         raise SpecError("edge_angles_deg", angles, "need one or more angles in (0, 90) deg")
     t0 = time.perf_counter()
     rows = []
+    from skisim.statics import pressure_summary
+
     for angle in angles:
-        load = StaticLoad(Fz=Fz, My=My, edge_angle=math.radians(angle), binding_xi=binding_xi,
-                          plate_length=plate_length)
+        load = edged_load(Fz, My, angle, binding_xi, plate_length)
         try:
-            rows.append(_solve_edged(ski, snow, load, solver))
+            rows.append(pressure_summary(_solve_edged(ski, snow, load, solver)))
         except RuntimeError as exc:  # SolverError: say at which angle, keep the class
             raise type(exc)(f"carving curve at edge angle {angle:g} deg: {exc}") from exc
     curve = {"edge_angle_deg": angles}

@@ -1,0 +1,135 @@
+"""``skisim compare A.toml B.toml [C.toml ...]``: designs side by side (plan form, mass and
+swing weight, EI/GJ, bench numbers, carving curves, pressure maps), an HTML report and a JSON of
+the differences from the first design."""
+
+from __future__ import annotations
+
+from . import _common
+
+#: Edge angles of the compared carving curves. [deg]
+COMPARE_EDGE_ANGLES_DEG = (10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "compare", help="compare ski designs side by side (HTML report, JSON of differences)",
+        description="For each config: plan form and widths, sidecut radius, mass and swing "
+                    "weight, EI/GJ, the bench numbers of its [bench], a carving curve at its "
+                    "[load] Fz, My and [snow], and pressure maps at --map-angles-deg. --out DIR "
+                    "writes compare.html (self-contained), compare.json (the differences from "
+                    "the first design) and the figures in DIR/figures.")
+    parser.add_argument("configs", nargs="+", metavar="CONFIG",
+                        help="two or more configuration files (TOML); the first is the "
+                             "reference")
+    parser.add_argument("--edge-angles-deg", type=float, nargs="+", metavar="DEG",
+                        default=list(COMPARE_EDGE_ANGLES_DEG),
+                        help="edge angles of the carving curves [deg] (default: 10 20 ... 80)")
+    parser.add_argument("--map-angles-deg", type=float, nargs="*", metavar="DEG",
+                        default=[45.0],
+                        help="edge angles of the pressure maps [deg] (default: 45; none: no maps)")
+    _common.add_set_option(parser)
+    _common.add_json_option(parser)
+    _common.add_out_option(parser)
+    _common.add_debug_option(parser)
+    return parser
+
+
+def _design(path, overrides):
+    """Ski, bench geometry, snow, solver and load keys of one config (the ``api.build_*`` calls
+    the integrator may switch are in commands.bench.ski_and_geometry and here)."""
+    from skisim import api
+    from skisim.io.config import load_config
+
+    from .bench import ski_and_geometry
+    from .carve import load_keys
+
+    cfg = load_config(path, overrides, command="compare")
+    ski, geometry = ski_and_geometry(cfg)
+    return ski, geometry, api.build_snow(cfg), api.build_solver(cfg), load_keys(cfg)
+
+
+def _names(skis, paths) -> list[str]:
+    """Design names: the ski names, made unique with the file stem where they repeat."""
+    from pathlib import Path
+
+    names = [ski.name for ski in skis]
+    return [f"{name} ({Path(p).stem})" if names.count(name) > 1 else name
+            for name, p in zip(names, paths, strict=True)]
+
+
+def compare_designs(paths, overrides=(), edge_angles_deg=COMPARE_EDGE_ANGLES_DEG,
+                    map_angles_deg=(45.0,), out=None) -> dict:
+    """Run the comparison; with ``out`` write the report, the JSON and the figures."""
+    from skisim.specs import SpecError
+    from skisim.workbench.carve import carving_curve, edged_load, pressure_at
+    from skisim.workbench.compare import COMPARE_METRICS, compare_numbers, design_numbers
+
+    if len(paths) < 2:
+        raise SpecError("configs", list(paths), "compare needs two or more configs")
+    designs = [_design(p, overrides) for p in paths]
+    names = _names([d[0] for d in designs], paths)
+    numbers = [design_numbers(ski, geometry) for ski, geometry, *_ in designs]
+    result = compare_numbers(names, numbers)
+    for key, _, unit, factor in COMPARE_METRICS:
+        result["metrics"][key]["factor"] = factor
+        result["metrics"][key]["display_unit"] = unit
+    curves = []
+    for name, (ski, _, snow, solver, load) in zip(names, designs, strict=True):
+        curve = carving_curve(ski, snow, load["Fz"], load["My"], edge_angles_deg,
+                              load["binding_xi"], load["plate_length"], solver)
+        curves.append(dict(curve, label=name))
+    result["carving_curves"] = {c["label"]: {k: v for k, v in c.items() if k != "label"}
+                                for c in curves}
+    if out is not None:
+        _write(result, designs, names, curves, map_angles_deg, out, edged_load, pressure_at)
+    return result
+
+
+def _write(result, designs, names, curves, map_angles_deg, out, edged_load, pressure_at):
+    from skisim.io.results import write_json
+    from skisim.plots.pressure import plot_pressure_map
+    from skisim.plots.workbench import plot_carving_curve, plot_designs
+    from skisim.report.compare import compare_report
+
+    out = _common.out_dir(out)
+    figures_dir = _common.out_dir(out / "figures")
+    figures = [
+        (plot_designs([{"label": n, "xi": s.xi, "width": s.width, "EI": s.EI, "GJ": s.GJ}
+                       for n, (s, *_) in zip(names, designs, strict=True)],
+                      figures_dir / "designs.png"), "plan form, EI and GJ along the ski"),
+        (plot_carving_curve(curves, figures_dir / "carving_curves.png"),
+         "carving curves (static seed 000 model)"),
+    ]
+    for i, (name, (ski, _, snow, solver, load)) in enumerate(zip(names, designs, strict=True)):
+        for angle in map_angles_deg:
+            ds = pressure_at(ski, snow, edged_load(load["Fz"], load["My"], angle,
+                                                   load["binding_xi"], load["plate_length"]),
+                             solver)
+            path = figures_dir / f"pressure_{i}_{angle:g}deg.png"
+            figures.append((plot_pressure_map(ds, path),
+                            f"{name}: pressure at edge angle {angle:g} deg"))
+    notes = ["Bench numbers: linear small-deflection Euler-Bernoulli bending and Saint-Venant "
+             "torsion on each config's [bench] geometry (skisim bench).",
+             "Carving curves and pressure maps: the static beam on the p = k d foundation "
+             "at each config's [load] Fz, My and [snow] (skisim carve).",
+             "Swing weight: moment of inertia about the vertical axis through the centre of "
+             "mass."]
+    (out / "compare.html").write_text(compare_report(result, figures, notes), encoding="utf-8")
+    write_json(result, out / "compare.json")
+
+
+def run(args) -> int:
+    result = compare_designs(args.configs, args.overrides, args.edge_angles_deg,
+                             args.map_angles_deg, args.out)
+    if args.json:
+        _common.emit_json(result)
+        return 0
+    names = result["designs"]
+    width = max(len(m["label"]) for m in result["metrics"].values())
+    print(f"  {'':<{width}}  " + "  ".join(f"{n:>14}" for n in names))
+    for metric in result["metrics"].values():
+        values = "  ".join(f"{v * metric['factor']:>14.5g}" for v in metric["values"])
+        print(f"  {metric['label']:<{width}}  {values}  {metric['display_unit']}")
+    if args.out:
+        print(f"  wrote {args.out}/compare.html, compare.json and figures/")
+    return 0

@@ -1,0 +1,92 @@
+"""Design comparison: the numbers a designer puts side by side, and their differences.
+
+For each ski: plan form (length, contact length, widths, sidecut radius and depth), mass, centre
+of mass and swing weight (the moment of inertia about the vertical axis through the centre of
+mass), EI/GJ at the waist, and the bench numbers (:mod:`skisim.workbench.bench`). The carving
+curves come from :mod:`skisim.workbench.carve`.
+"""
+
+from __future__ import annotations
+
+import math
+
+from skisim.specs import Ski, SpecError
+
+from .bench import BenchGeometry, bench_tests
+
+__all__ = ["COMPARE_METRICS", "compare_numbers", "design_numbers"]
+
+#: (key, label, unit, display factor) of the compared scalars.
+COMPARE_METRICS = (
+    ("length_m", "length", "m", 1.0),
+    ("contact_length_m", "contact length", "m", 1.0),
+    ("tail_width_m", "tail width", "mm", 1e3),
+    ("waist_width_m", "waist width", "mm", 1e3),
+    ("shovel_width_m", "shovel width", "mm", 1e3),
+    ("sidecut_radius_m", "sidecut radius", "m", 1.0),
+    ("sidecut_depth_m", "sidecut depth", "mm", 1e3),
+    ("mass_kg", "mass", "kg", 1.0),
+    ("cog_xi_m", "centre of mass from tail", "m", 1.0),
+    ("swing_weight_kg_m2", "swing weight (yaw inertia about CoM)", "kg m^2", 1.0),
+    ("EI_waist_Nm2", "EI at the waist", "N m^2", 1.0),
+    ("GJ_waist_Nm2", "GJ at the waist", "N m^2", 1.0),
+    ("center_stiffness_N_per_m", "centre spring constant", "N/m", 1.0),
+    ("forebody_stiffness_N_per_m", "forebody spring constant", "N/m", 1.0),
+    ("afterbody_stiffness_N_per_m", "afterbody spring constant", "N/m", 1.0),
+    ("balance", "balance afterbody / forebody", "", 1.0),
+    ("forebody_torsion_N_m_per_rad", "forebody torsional stiffness", "N m/rad", 1.0),
+    ("afterbody_torsion_N_m_per_rad", "afterbody torsional stiffness", "N m/rad", 1.0),
+)
+
+
+def design_numbers(ski: Ski, geometry: BenchGeometry) -> dict:
+    """The compared scalars of one ski (keys of :data:`COMPARE_METRICS`, SI units).
+
+    Parameters
+    ----------
+    ski : Ski
+        The design.
+    geometry : BenchGeometry
+        Its bench (:func:`skisim.workbench.bench_geometry`).
+    """
+    from skisim.construction import ski_summary
+
+    summary = ski_summary(ski)
+    numbers = {key: summary[key] for key, *_ in COMPARE_METRICS if key in summary}
+    numbers["swing_weight_kg_m2"] = float(summary["inertia_kg_m2"][2][2])
+    bench = bench_tests(ski, geometry).summary()
+    numbers.update({key: bench[key] for key, *_ in COMPARE_METRICS if key in bench})
+    return numbers
+
+
+def compare_numbers(names, numbers) -> dict:
+    """Differences of each design from the first (the reference).
+
+    Parameters
+    ----------
+    names : list of str
+        Design names, the reference first.
+    numbers : list of dict
+        :func:`design_numbers` of each design.
+
+    Returns
+    -------
+    dict
+        ``designs``, ``reference`` and per metric ``{"values": [...], "difference": [...],
+        "relative_difference": [...]}`` (difference = value - reference value; relative = that
+        over |reference|, None when the reference is 0).
+    """
+    names = list(names)
+    if len(names) < 2 or len(names) != len(numbers):
+        raise SpecError("compare", names, "needs two or more designs, each with its numbers")
+    metrics = {}
+    for key, label, unit, _ in COMPARE_METRICS:
+        values = [float(n[key]) for n in numbers]
+        reference = values[0]
+        metrics[key] = {
+            "label": label, "unit": unit, "values": values,
+            "difference": [v - reference for v in values],
+            "relative_difference": [None if reference == 0 or not math.isfinite(reference)
+                                    else (v - reference) / abs(reference) for v in values],
+        }
+    return {"designs": names, "reference": names[0], "metrics": metrics}
