@@ -51,3 +51,51 @@ def test_compare_cli(cli, tmp_path):
 def test_compare_needs_two(cli):
     status, _, err = cli("compare", EXAMPLES / "compare_xt165.toml")
     assert status == 2 and err.startswith("error: configs")
+
+
+def test_measured_planform_and_camber():
+    import numpy as np
+
+    from skisim.workbench.compare import ski_with_camber, ski_with_planform
+
+    ski = ski_preset("xt165")
+    xi = np.linspace(0.0, ski.length, 12)
+    measured = ski_with_planform(ski, xi, ski.width_at(xi))
+    assert np.array_equal(measured.width, np.interp(ski.xi, xi, ski.width_at(xi)))
+    assert measured.tail_contact_xi == ski.tail_contact_xi
+    # heights on a table: a 4 mm camber arc plus a tilt of the whole ski (removed)
+    t, s = ski.tail_contact_xi, ski.shovel_contact_xi
+    arc = 0.004 * np.sin(np.pi * np.clip((xi - t) / (s - t), 0, 1))
+    cambered = ski_with_camber(ski, xi, arc + 0.01 + 0.002 * xi)
+    assert abs(float(np.interp(t, cambered.xi, cambered.camber))) < 1e-12
+    assert abs(float(np.interp(s, cambered.xi, cambered.camber))) < 1e-12
+    assert float(cambered.camber.max()) == pytest.approx(0.004, rel=0.05)
+    with pytest.raises(SpecError) as info:
+        ski_with_planform(ski, [0.5, 0.8, 1.0], [0.07, 0.07, 0.07])
+    assert info.value.field == "planform.xi_m" and "cover the contact points" in str(info.value)
+    with pytest.raises(SpecError):
+        ski_with_planform(ski, xi, -ski.width_at(xi))
+
+
+def test_compare_cli_measured_planform(cli, tmp_path):
+    import numpy as np
+
+    ski = ski_preset("carver170")
+    xi = np.linspace(0.0, ski.length, 30)
+    plan = tmp_path / "plan.csv"
+    plan.write_text("# measured outline\nxi_m,width_m\n" + "".join(
+        f"{float(x)!r},{float(w)!r}\n" for x, w in zip(xi, 1.1 * ski.width_at(xi), strict=True)))
+    status, out, _ = cli("compare", EXAMPLES / "compare_xt165.toml",
+                         EXAMPLES / "compare_carver170.toml", "--edge-angles-deg", "40",
+                         "--planform", f"2={plan}", "--json")
+    assert status == 0
+    result = json.loads(out)
+    assert result["metrics"]["waist_width_m"]["relative_difference"][1] == pytest.approx(
+        0.1, abs=0.01)
+    status, _, err = cli("compare", EXAMPLES / "compare_xt165.toml",
+                         EXAMPLES / "compare_carver170.toml", "--planform", f"3={plan}")
+    assert status == 2 and err.startswith("error: --planform")
+    plan.write_text("xi_m,width_m\n0.1,wide\n")
+    status, _, err = cli("compare", EXAMPLES / "compare_xt165.toml",
+                         EXAMPLES / "compare_carver170.toml", "--planform", f"1={plan}")
+    assert status == 2 and err.startswith("error: plan.csv row 2, column width_m")

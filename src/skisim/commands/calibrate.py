@@ -52,14 +52,23 @@ def register(subparsers):
     return parser
 
 
-def read_measurements(path) -> tuple[dict, list[int]]:
-    """The columns of a measurement CSV and the file line of each row.
+def read_csv_columns(path, columns, text_columns=()) -> tuple[dict, list[int]]:
+    """The named columns of a CSV file (``#`` lines are comments) and the file line of each row.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    columns : sequence of str
+        The header must name exactly these columns (any order).
+    text_columns : sequence of str
+        Columns kept as text; the others must be numbers.
 
     Raises
     ------
     SpecError
-        A missing file, a wrong header, or a cell that is not a number (naming the line and
-        the column).
+        A missing file, a wrong header, or a cell that is not a number (naming the row, i.e.
+        the file line, and the column).
     """
     from skisim.specs import SpecError
 
@@ -67,19 +76,19 @@ def read_measurements(path) -> tuple[dict, list[int]]:
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise SpecError("measurements", str(path), "file not found") from None
+        raise SpecError(path.name, str(path), "file not found") from None
     except OSError as exc:
-        raise SpecError("measurements", str(path), f"cannot be read ({exc.strerror})") from None
+        raise SpecError(path.name, str(path), f"cannot be read ({exc.strerror})") from None
     lines = [(i, line) for i, line in enumerate(text.splitlines(), start=1)
              if line.strip() and not line.lstrip().startswith("#")]
     if not lines:
-        raise SpecError("measurements", str(path), "holds no header and no rows")
+        raise SpecError(path.name, str(path), "holds no header and no rows")
     reader = csv.reader([line for _, line in lines])
     header = [h.strip() for h in next(reader)]
-    if sorted(header) != sorted(CSV_COLUMNS):
+    if sorted(header) != sorted(columns):
         raise SpecError(f"{path.name} line {lines[0][0]}", ",".join(header),
-                        "the header must name the columns " + ",".join(CSV_COLUMNS))
-    columns = {c: [] for c in CSV_COLUMNS}
+                        "the header must name the columns " + ",".join(columns))
+    out = {c: [] for c in columns}
     numbers = []
     for (line_no, _), cells in zip(lines[1:], reader, strict=True):
         if len(cells) != len(header):
@@ -87,16 +96,21 @@ def read_measurements(path) -> tuple[dict, list[int]]:
                             f"must have {len(header)} cells ({','.join(header)})")
         for name, cell in zip(header, cells, strict=True):
             cell = cell.strip()
-            if name == "test":
-                columns[name].append(cell)
+            if name in text_columns:
+                out[name].append(cell)
                 continue
             try:
-                columns[name].append(float(cell))
+                out[name].append(float(cell))
             except ValueError:
                 raise SpecError(f"{path.name} row {line_no}, column {name}", cell,
                                 "must be a number (SI units: m, N, N m, rad)") from None
         numbers.append(line_no)
-    return columns, numbers
+    return out, numbers
+
+
+def read_measurements(path) -> tuple[dict, list[int]]:
+    """The columns of a measurement CSV (:data:`CSV_COLUMNS`) and the file line of each row."""
+    return read_csv_columns(path, CSV_COLUMNS, text_columns=("test",))
 
 
 def format_toml_value(value) -> str:

@@ -13,7 +13,8 @@ COMPARE_EDGE_ANGLES_DEG = (10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
 def register(subparsers):
     parser = subparsers.add_parser(
         "compare", help="compare ski designs side by side (HTML report, JSON of differences)",
-        description="For each config: plan form and widths, sidecut radius, mass and swing "
+        description="For each config (plan form / camber optionally from measured CSV points): "
+                    "plan form and widths, sidecut radius, mass and swing "
                     "weight, EI/GJ, the bench numbers of its [bench], a carving curve at its "
                     "[load] Fz, My and [snow], and pressure maps at --map-angles-deg. --out DIR "
                     "writes compare.html (self-contained), compare.json (the differences from "
@@ -27,6 +28,12 @@ def register(subparsers):
     parser.add_argument("--map-angles-deg", type=float, nargs="*", metavar="DEG",
                         default=[45.0],
                         help="edge angles of the pressure maps [deg] (default: 45; none: no maps)")
+    parser.add_argument("--planform", action="append", default=[], metavar="N=FILE.csv",
+                        help="replace design N's plan form (1 = the first config) by measured "
+                             "points: CSV columns xi_m,width_m (full width) (repeatable)")
+    parser.add_argument("--camber", action="append", default=[], metavar="N=FILE.csv",
+                        help="replace design N's camber/rocker by measured base heights above "
+                             "a flat table: CSV columns xi_m,height_m (repeatable)")
     _common.add_set_option(parser)
     _common.add_json_option(parser)
     _common.add_out_option(parser)
@@ -34,17 +41,53 @@ def register(subparsers):
     return parser
 
 
-def _design(path, overrides):
+def _measured_profiles(options, option: str, n_designs: int) -> dict[int, str]:
+    """``["2=plan.csv", ...]`` -> {design index (0-based): path}."""
+    from skisim.specs import SpecError
+
+    out = {}
+    for text in options:
+        index, sep, path = text.partition("=")
+        if not sep or not index.strip().isdigit() or not path.strip():
+            raise SpecError(option, text, "expected N=FILE.csv with N the design's position "
+                            "(1 = the first config)")
+        n = int(index)
+        if not 1 <= n <= n_designs:
+            raise SpecError(option, text, f"N must lie in 1 ... {n_designs} (the configs given)")
+        out[n - 1] = path.strip()
+    return out
+
+
+def _apply_profiles(ski, planform_csv=None, camber_csv=None):
+    """The ski with its plan form and/or camber replaced by measured points (CSV files)."""
+    from skisim.workbench.compare import ski_with_camber, ski_with_planform
+
+    from .calibrate import read_csv_columns
+
+    if planform_csv is not None:
+        data, _ = read_csv_columns(planform_csv, ("xi_m", "width_m"))
+        ski = ski_with_planform(ski, data["xi_m"], data["width_m"])
+    if camber_csv is not None:
+        data, _ = read_csv_columns(camber_csv, ("xi_m", "height_m"))
+        ski = ski_with_camber(ski, data["xi_m"], data["height_m"])
+    return ski
+
+
+def _design(path, overrides, planform_csv=None, camber_csv=None):
     """Ski, bench geometry, snow, solver and load keys of one config (the ``api.build_*`` calls
     the integrator may switch are in commands.bench.ski_and_geometry and here)."""
     from skisim import api
     from skisim.io.config import load_config
+    from skisim.workbench import bench_geometry
 
     from .bench import ski_and_geometry
     from .carve import load_keys
 
     cfg = load_config(path, overrides, command="compare")
     ski, geometry = ski_and_geometry(cfg)
+    if planform_csv is not None or camber_csv is not None:
+        ski = _apply_profiles(ski, planform_csv, camber_csv)
+        geometry = bench_geometry(ski, cfg.get("bench"))
     return ski, geometry, api.build_snow(cfg), api.build_solver(cfg), load_keys(cfg)
 
 
@@ -58,15 +101,19 @@ def _names(skis, paths) -> list[str]:
 
 
 def compare_designs(paths, overrides=(), edge_angles_deg=COMPARE_EDGE_ANGLES_DEG,
-                    map_angles_deg=(45.0,), out=None) -> dict:
-    """Run the comparison; with ``out`` write the report, the JSON and the figures."""
+                    map_angles_deg=(45.0,), out=None, planforms=(), cambers=()) -> dict:
+    """Run the comparison; with ``out`` write the report, the JSON and the figures.
+    ``planforms``/``cambers``: ``"N=FILE.csv"`` options (see ``--planform``, ``--camber``)."""
     from skisim.specs import SpecError
     from skisim.workbench.carve import carving_curve, edged_load, pressure_at
     from skisim.workbench.compare import COMPARE_METRICS, compare_numbers, design_numbers
 
     if len(paths) < 2:
         raise SpecError("configs", list(paths), "compare needs two or more configs")
-    designs = [_design(p, overrides) for p in paths]
+    planform = _measured_profiles(planforms, "--planform", len(paths))
+    camber = _measured_profiles(cambers, "--camber", len(paths))
+    designs = [_design(p, overrides, planform.get(i), camber.get(i))
+               for i, p in enumerate(paths)]
     names = _names([d[0] for d in designs], paths)
     numbers = [design_numbers(ski, geometry) for ski, geometry, *_ in designs]
     result = compare_numbers(names, numbers)
@@ -120,7 +167,7 @@ def _write(result, designs, names, curves, map_angles_deg, out, edged_load, pres
 
 def run(args) -> int:
     result = compare_designs(args.configs, args.overrides, args.edge_angles_deg,
-                             args.map_angles_deg, args.out)
+                             args.map_angles_deg, args.out, args.planform, args.camber)
     if args.json:
         _common.emit_json(result)
         return 0

@@ -3,7 +3,8 @@
 For each ski: plan form (length, contact length, widths, sidecut radius and depth), mass, centre
 of mass and swing weight (the moment of inertia about the vertical axis through the centre of
 mass), EI/GJ at the waist, and the bench numbers (:mod:`skisim.workbench.bench`). The carving
-curves come from :mod:`skisim.workbench.carve`.
+curves come from :mod:`skisim.workbench.carve`. A design's plan form and camber may be replaced
+by measured points (:func:`ski_with_planform`, :func:`ski_with_camber`).
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ from skisim.specs import Ski, SpecError
 
 from .bench import BenchGeometry, bench_tests
 
-__all__ = ["COMPARE_METRICS", "compare_numbers", "design_numbers"]
+__all__ = ["COMPARE_METRICS", "compare_numbers", "design_numbers", "ski_with_camber",
+           "ski_with_planform"]
 
 #: (key, label, unit, display factor) of the compared scalars.
 COMPARE_METRICS = (
@@ -90,3 +92,50 @@ def compare_numbers(names, numbers) -> dict:
                                     else (v - reference) / abs(reference) for v in values],
         }
     return {"designs": names, "reference": names[0], "metrics": metrics}
+
+
+def _profile(name: str, xi, values, ski: Ski, positive: bool):
+    """Checked measured points (xi increasing, covering the contact points)."""
+    import numpy as np
+
+    xi = np.asarray(xi, dtype=float)
+    values = np.asarray(values, dtype=float)
+    if xi.size < 3 or xi.shape != values.shape:
+        raise SpecError(f"{name}.xi_m", xi, "needs three or more (xi, value) points")
+    if not (np.all(np.isfinite(xi)) and np.all(np.isfinite(values))):
+        raise SpecError(name, values, "holds NaN or infinite values")
+    if np.any(np.diff(xi) <= 0):
+        raise SpecError(f"{name}.xi_m", xi, "must be strictly increasing from the tail end")
+    if xi[0] > ski.tail_contact_xi or xi[-1] < ski.shovel_contact_xi:
+        raise SpecError(f"{name}.xi_m", [float(xi[0]), float(xi[-1])],
+                        f"must cover the contact points [{ski.tail_contact_xi:g}, "
+                        f"{ski.shovel_contact_xi:g}] m of {ski.name}")
+    if positive and np.any(values <= 0):
+        raise SpecError(name, values, "widths must be positive")
+    return xi, values
+
+
+def ski_with_planform(ski: Ski, xi, width) -> Ski:
+    """``ski`` with a measured plan form: the full width [m] at stations ``xi`` [m], linearly
+    interpolated to the ski's stations (the end values held beyond the measured range). The
+    contact points of ``ski`` are kept."""
+    import numpy as np
+
+    xi, width = _profile("planform", xi, width, ski, positive=True)
+    return ski.replace(width=np.interp(ski.xi, xi, width),
+                       provenance=ski.provenance + f"; plan form from {xi.size} measured points")
+
+
+def ski_with_camber(ski: Ski, xi, height) -> Ski:
+    """``ski`` with a measured camber/rocker profile: base heights [m] above a flat table of the
+    unloaded ski at stations ``xi`` [m]; the camber is the height above the line through the
+    heights at the two contact points (positive: camber, negative: rocker)."""
+    import numpy as np
+
+    xi, height = _profile("camber", xi, height, ski, positive=False)
+    h = np.interp(ski.xi, xi, height)
+    t, s = ski.tail_contact_xi, ski.shovel_contact_xi
+    h_t, h_s = np.interp([t, s], xi, height)
+    line = h_t + (h_s - h_t) * (ski.xi - t) / (s - t)
+    return ski.replace(camber=h - line,
+                       provenance=ski.provenance + f"; camber from {xi.size} measured heights")
