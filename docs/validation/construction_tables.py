@@ -18,7 +18,7 @@ from skisim.construction import ski_inertia, ski_summary
 from skisim.construction.build import section_tables
 from skisim.construction.section import central_column_levels, section_grid
 from skisim.construction.torsion import layered_rectangle_gj, thin_strip_gj
-from skisim.data import ski_preset, ski_preset_construction
+from skisim.construction import ski_preset, ski_preset_construction
 
 STATIONS_M = (0.0, 0.020, 0.300, 0.681, 0.950, 1.200, 1.495, 1.650)
 

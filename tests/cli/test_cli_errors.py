@@ -209,7 +209,7 @@ def test_sections_the_command_does_not_use_are_warned_about_once(cli, monkeypatc
 def test_turn_with_a_load_override_names_who_uses_load(cli):
     status, out, err = cli("turn", EXAMPLES / "seed001_sledge.toml", "--set", "load.Fz=2000")
     assert_clean_error(status, out, err, "load.Mx = None",
-                       "(the [load] section is used by 'pressure' only)")
+                       "(the [load] section is used by 'pressure', 'carve', 'compare')")
 
 
 @pytest.mark.parametrize("value", ['"2 kN/"', '"2 kN kN/"', '"2 N m/"', '"2 2 kN"', '"nan kN"',

@@ -309,7 +309,7 @@ def test_a_section_the_command_does_not_use_is_named_and_left_out():
     messages = []
     cfg = load_config(EXAMPLES / "seed000_pressure.toml", command="turn",
                       on_unused=messages.extend)
-    assert messages == ["[load] is not used by 'turn' (used by: pressure)"]
+    assert messages == ["[load] is not used by 'turn' (used by: pressure, carve, compare)"]
     assert "load" not in cfg and "scenario" in cfg  # the turn's own sections are filled
     again = []
     assert load_config(cfg, command="turn", on_unused=again.extend) == cfg  # idempotent
@@ -342,7 +342,7 @@ def test_missing_mx_names_the_command_that_uses_load():
     with pytest.raises(ConfigError) as info:
         load_config(EXAMPLES / "seed001_sledge.toml", ["load.Fz=2000"], command="turn")
     assert str(info.value) == ("load.Mx = None: give exactly one of load.Mx and load.edge_angle"
-                               " (the [load] section is used by 'pressure' only)")
+                               " (the [load] section is used by 'pressure', 'carve', 'compare')")
 
 
 @pytest.mark.parametrize("angle_deg", [-89.0, -30.0, 0.0, 30.0, 89.0])

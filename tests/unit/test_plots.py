@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from skisim.data import ski_preset
+from skisim.construction import ski_preset
 from skisim.plots.pressure import plot_pressure_map, plot_pressure_profiles
 from skisim.plots.ski import plot_ski
 from skisim.plots.study import classify_variables, numeric_metrics, plot_study, text_colour

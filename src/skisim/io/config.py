@@ -57,7 +57,7 @@ One file may serve several commands. With ``command`` given, a section the comma
 error, whichever command reads the file), then left out of the resolved config, which thus holds
 what the command runs with (and re-resolving it for the same command warns no more), and named
 in one warning per section: ``on_unused(messages)`` receives the list of messages such as
-``"[load] is not used by 'turn' (used by: pressure)"``; without ``on_unused`` each is a
+``"[load] is not used by 'turn' (used by: pressure, carve, compare)"``; without ``on_unused`` each is a
 :class:`ConfigWarning` (``warnings.warn``).
 
 Modules that register sections are imported on demand from :data:`SECTION_MODULES` (a module that
@@ -179,7 +179,7 @@ def _resolve(raw: dict, command: str | None) -> dict:
             resolved = validate_section(name, raw[name])  # validated even when unused
             if name not in unused:
                 out[name] = resolved
-        elif spec.fill_default and (spec.commands is None or command in spec.commands):
+        elif spec.fills_for(command):
             out[name] = validate_section(name, {})
     return out
 

@@ -20,7 +20,8 @@ __all__ = ["META_KEYS", "SECTIONS", "SECTION_MODULES", "SectionSpec", "import_se
 META_KEYS = ("title", "description")
 
 #: Modules imported on demand because they register sections (skipped while they do not exist).
-SECTION_MODULES: tuple[str, ...] = ("skisim.io.dynamics_config", "skisim.io.skier_config")
+SECTION_MODULES: tuple[str, ...] = ("skisim.io.dynamics_config", "skisim.io.skier_config",
+                                    "skisim.io.bench_config")
 
 
 @dataclass(frozen=True)
@@ -31,7 +32,13 @@ class SectionSpec:
     name: str
     model: type[ConfigSection]
     commands: tuple[str, ...] | None
-    fill_default: bool
+    fill_default: bool | tuple[str, ...]
+
+    def fills_for(self, command: str | None) -> bool:
+        """Whether the section's defaults are filled in for ``command`` when a file omits it."""
+        if isinstance(self.fill_default, tuple):
+            return command in self.fill_default
+        return self.fill_default and (self.commands is None or command in self.commands)
 
 
 #: The registered sections, by name.
@@ -39,7 +46,8 @@ SECTIONS: dict[str, SectionSpec] = {}
 
 
 def register_section(name: str, model: type[ConfigSection], *,
-                     commands: Iterable[str] | None = None, fill_default: bool = False) -> None:
+                     commands: Iterable[str] | None = None,
+                     fill_default: bool | Iterable[str] = False) -> None:
     """Register (or replace) the model that validates the config section ``[name]``.
 
     Parameters
@@ -51,11 +59,12 @@ def register_section(name: str, model: type[ConfigSection], *,
         default ``resolved()`` (see the ski section) and ``exclusive_groups``.
     commands : iterable of str, optional
         Commands that use the section; None: all.
-    fill_default : bool
-        Fill the section's defaults when a config for one of ``commands`` omits it.
+    fill_default : bool or iterable of str
+        Fill the section's defaults when a config for one of ``commands`` (or, given as a list
+        of commands, for one of those only) omits it.
     """
-    SECTIONS[name] = SectionSpec(name, model, None if commands is None else tuple(commands),
-                                 fill_default)
+    fill = fill_default if isinstance(fill_default, bool) else tuple(fill_default)
+    SECTIONS[name] = SectionSpec(name, model, None if commands is None else tuple(commands), fill)
 
 
 def import_section_modules() -> None:

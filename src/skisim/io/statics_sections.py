@@ -87,6 +87,9 @@ class SolverSection(ConfigSection):
 
 register_section("ski", SkiSection, fill_default=True)
 register_section("snow", SnowSection, fill_default=True)
-register_section("load", LoadSection, commands=("pressure",), fill_default=True)
+# carve and compare read Fz, My, binding_xi and plate_length of [load]; without one they take
+# their own defaults, so only pressure fills (and so requires) it
+register_section("load", LoadSection, commands=("pressure", "carve", "compare"),
+                 fill_default=("pressure",))
 register_section("solver", SolverSection)
 
