@@ -27,7 +27,9 @@ class StaticLoad:
     My : float
         Pitching moment about the transverse axis. [N m]
     edge_angle : float or None
-        Prescribed edge angle at the binding, in [0, pi/2). [rad]
+        Prescribed edge angle at the binding, in (-pi/2, pi/2); a positive angle is a
+        right-handed roll about the long axis (x to the tip) that lowers the right edge
+        eta = -w, a negative one loads the left edge. [rad]
     binding_xi : float or None
         Station of the centre of the load (the binding's mounting point) from the tail end. [m]
         None: the ski's centre of contact length (set by the solver).
@@ -60,9 +62,9 @@ class StaticLoad:
             object.__setattr__(self, "Mx", v)
         if self.edge_angle is not None:
             v = float(self.edge_angle)
-            if not (math.isfinite(v) and 0 <= v < math.pi / 2):
+            if not (math.isfinite(v) and abs(v) < math.pi / 2):
                 raise SpecError("load.edge_angle", f"{math.degrees(v):g} deg",
-                                "must lie in [0, 90) deg")
+                                "must lie in (-90, 90) deg")
             object.__setattr__(self, "edge_angle", v)
         if self.binding_xi is not None:
             v = float(self.binding_xi)

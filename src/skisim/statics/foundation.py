@@ -35,18 +35,19 @@ def strip_integrals(a, b, half_width, k):
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
     w = np.asarray(half_width, dtype=float)
-    a, b, w = np.broadcast_arrays(a, b, w)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        zero = np.where(b != 0.0, a / np.where(b != 0.0, b, 1.0), 0.0)
+    if not (a.shape == b.shape == w.shape):
+        a, b, w = np.broadcast_arrays(a, b, w)
+    zero = np.divide(a, b, out=np.zeros(a.shape), where=b != 0.0)
     hi = np.where(b > 0, np.minimum(w, zero), w)
     lo = np.where(b < 0, np.maximum(-w, zero), -w)
-    flat_out = (b == 0) & (a <= 0)
-    empty = (hi <= lo) | flat_out
-    hi = np.where(empty, 0.0, hi)
-    lo = np.where(empty, 0.0, lo)
+    empty = (hi <= lo) | ((b == 0) & (a <= 0))
+    if empty.any():
+        hi = np.where(empty, 0.0, hi)
+        lo = np.where(empty, 0.0, lo)
+    hi2, lo2 = hi * hi, lo * lo
     d1 = hi - lo
-    d2 = (hi * hi - lo * lo) / 2.0
-    d3 = (hi**3 - lo**3) / 3.0
+    d2 = (hi2 - lo2) / 2.0
+    d3 = (hi2 * hi - lo2 * lo) / 3.0
     return {
         "F": k * (a * d1 - b * d2),
         "T": k * (a * d2 - b * d3),

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse
 
 from ..specs import Ski
 
@@ -98,6 +99,50 @@ class BeamMesh:
         cols = np.broadcast_to(dofs[:, None, :], (ne, 6, 6))
         set_(self, "band_index", ((BAND + rows - cols) * self.n_dofs + cols).ravel())
         set_(self, "stiffness_band", self.assemble_band(ke))
+        self._build_point_maps(nb6, nt6)
+
+    def _build_point_maps(self, nb6, nt6):
+        """Precomputed sparse maps of the snow terms (the assembly is then a few sparse
+        products, no per-iteration scatter):
+
+        * ``point_h``, ``point_theta`` (n_points_total, n_dofs): h and theta at the quadrature
+          points from the nodal unknowns;
+        * ``band_scatter`` (band size, 4 n_points_total): the band-stored Jacobian from the four
+          point coefficients [c_hh, c_htheta, c_thetah, c_thetatheta] (each weighted by the
+          quadrature weight), i.e. sum_q c N_a N_b scattered into LAPACK band storage.
+        """
+        set_ = object.__setattr__
+        ne, nq = self.x.shape
+        n_pts = ne * nq
+        point = np.arange(n_pts).reshape(ne, nq)
+        dofs = np.broadcast_to(self.dofs[:, None, :], (ne, nq, 6))
+        shape = (n_pts, self.n_dofs)
+        maps = {}
+        for name, n6 in (("point_h", nb6), ("point_theta", nt6)):
+            rows = np.broadcast_to(point[:, :, None], (ne, nq, 6))
+            keep = n6 != 0
+            maps[name] = scipy.sparse.csr_matrix(
+                (n6[keep], (rows[keep], dofs[keep])), shape=shape)
+            set_(self, name, maps[name])
+            set_(self, name + "_T", maps[name].T.tocsr())
+        band_rows, cols, values = [], [], []
+        band_index = self.band_index.reshape(ne, 6, 6)
+        for term, (n1, n2) in enumerate(((nb6, nb6), (nb6, nt6), (nt6, nb6), (nt6, nt6))):
+            outer = n1[..., :, None] * n2[..., None, :]  # (ne, nq, 6, 6)
+            keep = outer != 0
+            band_rows.append(np.broadcast_to(band_index[:, None], outer.shape)[keep])
+            cols.append(np.broadcast_to((term * n_pts + point)[:, :, None, None],
+                                        outer.shape)[keep])
+            values.append(outer[keep])
+        size = (2 * BAND + 1) * self.n_dofs
+        set_(self, "band_scatter", scipy.sparse.csr_matrix(
+            (np.concatenate(values), (np.concatenate(band_rows), np.concatenate(cols))),
+            shape=(size, 4 * n_pts)))
+        set_(self, "stiffness_csr", scipy.sparse.csr_matrix(
+            (self.element_stiffness.ravel(),
+             (np.broadcast_to(self.dofs[:, :, None], (ne, 6, 6)).ravel(),
+              np.broadcast_to(self.dofs[:, None, :], (ne, 6, 6)).ravel())),
+            shape=(self.n_dofs, self.n_dofs)))
 
     # ------------------------------------------------------------------ assembly helpers
     def assemble_band(self, element_matrices) -> np.ndarray:

@@ -1,0 +1,115 @@
+"""Independent check of a static solution before it is reported.
+
+Newton drives the residual of its own assembly to zero, so re-checking that residual proves
+nothing. Here the output fields (h, theta evaluated from the nodal solution, the ski's tables
+interpolated afresh) are integrated as forces and moments, not through the residual vector:
+
+1. on the model's quadrature stations (Gauss-Legendre, ``n_contact_points`` per element): the
+   normal force, the moment about the transverse axis through the binding and the moment about
+   the long axis must balance the applied loads (with the ski's weight) within
+   :data:`TOLERANCE` of the load capacity scale (or :data:`ROUND_OFF_FACTOR` times the round-off
+   floor of K u for near-rigid skis): this is ``equilibrium_error``;
+2. on a fine independent rule (:data:`FINE_POINTS` points on :data:`FINE_SUBINTERVALS` parts of
+   every element): the same balances measure the quadrature error of the mesh, which must stay
+   below :data:`QUADRATURE_TOLERANCE`;
+3. every field finite, |edge angle| < 90 deg everywhere.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..specs import GRAVITY
+from .foundation import strip_integrals
+from .problem import StaticProblem
+
+#: Largest relative equilibrium error of a certified solution, on the model's own rule.
+TOLERANCE = 1e-6
+#: Near-rigid skis (EI ~ 1e9 N m^2) cannot balance better than the round-off of K u: the bound is
+#: then this factor times Newton's round-off floor of the scaled residual (2.5e-16 |K| |u|, |u|
+#: clipped to physical bounds so that a runaway state cannot widen it).
+ROUND_OFF_FACTOR = 10.0
+#: Largest relative difference between the model's rule and a 4 x 5-point rule per element on
+#: the same output field: the quadrature error of the discretisation (measured 5e-4 on the
+#: seed 000 case at 60 elements, where the linearly interpolated tables and the contact boundary
+#: put kinks inside elements); beyond 1 % the mesh does not resolve the contact.
+QUADRATURE_TOLERANCE = 1e-2
+FINE_SUBINTERVALS = 4
+FINE_POINTS = 5
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """Result of :func:`certify`."""
+
+    certified: bool
+    equilibrium_error: float  #: max relative error of the three balances, model's rule [-]
+    quadrature_error: float  #: same on the fine rule: the discretisation's quadrature error [-]
+    tolerance: float  #: bound applied to equilibrium_error [-]
+    failed: str  #: which check failed ("" if certified)
+
+
+def rule_points(nodes, subintervals: int, points: int):
+    """Stations [m] and weights [m] of composite Gauss-Legendre with ``points`` points on each
+    of ``subintervals`` equal parts of every element between ``nodes`` [m]."""
+    cuts = np.linspace(nodes[:-1], nodes[1:], subintervals + 1, axis=1)
+    lo, hi = cuts[:, :-1].ravel(), cuts[:, 1:].ravel()
+    g, gw = np.polynomial.legendre.leggauss(points)
+    x = (lo[:, None] + (hi - lo)[:, None] * (g + 1) / 2).ravel()
+    w = ((hi - lo)[:, None] * gw / 2).ravel()
+    return x, w
+
+
+_RULES: dict = {}
+
+
+def _rules(mesh):
+    """The model's rule and the fine rule on ``mesh`` (cached)."""
+    hit = _RULES.get(id(mesh))
+    if hit is None or hit[0] is not mesh:
+        if len(_RULES) > 32:
+            _RULES.clear()
+        hit = (mesh, rule_points(mesh.nodes, 1, mesh.n_points),
+               rule_points(mesh.nodes, FINE_SUBINTERVALS, FINE_POINTS))
+        _RULES[id(mesh)] = hit
+    return hit[1], hit[2]
+
+
+def balance_errors(problem: StaticProblem, u, Mx: float, x, w) -> tuple[float, float, float]:
+    """Relative errors of the normal force, My about the binding and Mx about the long axis,
+    integrating the output fields of ``u`` with the rule (x [m], w [m]). Scales: the load
+    capacities (Fz + weight), (Fz + weight) l_c / 2 and (Fz + weight) w_max."""
+    ski = problem.mesh.ski
+    fields = problem.mesh.evaluate(u, x)
+    theta = fields["theta"]
+    cos = np.cos(theta)
+    a = (fields["h"] - ski.interp("camber", x)) * cos
+    strip = strip_integrals(a, np.sin(theta), ski.interp("width", x) / 2, problem.k)
+    net = strip["F"] - GRAVITY * ski.interp("mass_per_length", x) * cos
+    force_scale = problem.force_ref
+    return (
+        abs(float(w @ net) - problem.Fz) / force_scale,
+        abs(float(w @ (net * (x - problem.x_b))) - problem.My)
+        / (force_scale * 0.5 * ski.contact_length),
+        abs(float(w @ strip["T"]) + Mx) / (force_scale * float(ski.width.max()) / 2),
+    )
+
+
+def certify(problem: StaticProblem, u, Mx: float) -> Certificate:
+    """Check a solution ``u`` under the moment ``Mx`` [N m] from its output fields."""
+    if not (np.all(np.isfinite(u)) and math.isfinite(Mx)):
+        return Certificate(False, math.inf, math.inf, TOLERANCE, "finite fields")
+    (x, w), (x_fine, w_fine) = _rules(problem.mesh)
+    if not np.max(np.abs(problem.mesh.evaluate(u, x_fine)["theta"])) < math.pi / 2:
+        return Certificate(False, math.inf, math.inf, TOLERANCE, "|edge angle| < 90 deg")
+    errors = balance_errors(problem, u, Mx, x, w)
+    quadrature = max(balance_errors(problem, u, Mx, x_fine, w_fine))
+    tolerance = max(TOLERANCE, ROUND_OFF_FACTOR * problem.residual_floor(u))
+    names = ("normal force", "moment My about the binding", "moment Mx about the long axis")
+    failed = [n for n, e in zip(names, errors, strict=True) if not e <= tolerance]
+    if not quadrature <= QUADRATURE_TOLERANCE:
+        failed.append("quadrature error of the mesh")
+    return Certificate(not failed, max(errors), quadrature, tolerance, ", ".join(failed))
