@@ -1,8 +1,10 @@
-"""Least-squares circle through points in a plane (used for the carved radius of the edge)."""
+"""Least-squares circle through points in a plane: the one circle fit of the toolkit (the
+carved radius of the statics' edge, the turn radius of the dynamics' tracks)."""
 
 from __future__ import annotations
 
 import numpy as np
+from scipy.optimize import least_squares
 
 
 def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
@@ -12,6 +14,8 @@ def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
     ----------
     x, y : array_like
         Coordinates of at least three points. [m]
+    iterations : int
+        Scales the evaluation budget of the geometric fit (100 x iterations). [-]
 
     Returns
     -------
@@ -22,7 +26,8 @@ def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
     Notes
     -----
     Starts from the algebraic (Kasa) fit x^2 + y^2 + D x + E y + F = 0 on centred, scaled
-    coordinates, then minimises sum (|p_i - c| - r)^2 by Gauss-Newton.
+    coordinates, then minimises sum (|p_i - c| - r)^2 with ``scipy.optimize.least_squares``
+    (Levenberg-Marquardt, analytic Jacobian).
     """
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -43,19 +48,18 @@ def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
     if not np.isfinite(r2) or r2 <= 0 or np.hypot(uc, vc) > 1e6:
         return float("nan"), float("nan"), float("inf"), float("nan")
     r = np.sqrt(r2)
-    start = (uc, vc, r)
-    for _ in range(iterations):
-        du, dv = u - uc, v - vc
-        dist = np.hypot(du, dv)
-        res = dist - r
-        J = np.column_stack([-du / dist, -dv / dist, -np.ones_like(dist)])
-        step, *_ = np.linalg.lstsq(J, -res, rcond=None)
-        uc, vc, r = uc + step[0], vc + step[1], r + step[2]
-        if not np.all(np.isfinite((uc, vc, r))):
-            uc, vc, r = start
-            break
-        if np.max(np.abs(step)) < 1e-14 * max(1.0, r):
-            break
+
+    def distance(p):
+        return np.hypot(u - p[0], v - p[1]) - p[2]
+
+    def jacobian(p):
+        du, dv = u - p[0], v - p[1]
+        dist = np.maximum(np.hypot(du, dv), 1e-300)
+        return np.column_stack([-du / dist, -dv / dist, -np.ones_like(dist)])
+
+    fit = least_squares(distance, np.array([uc, vc, r]), jac=jacobian, method="lm",
+                        xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100 * max(iterations, 1))
+    uc, vc, r = fit.x if np.all(np.isfinite(fit.x)) else (uc, vc, r)
     dist = np.hypot(u - uc, v - vc)
     rms = float(np.sqrt(np.mean((dist - r) ** 2)) * scale)
     return float(mx + uc * scale), float(my + vc * scale), float(abs(r) * scale), rms
