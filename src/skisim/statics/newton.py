@@ -76,10 +76,14 @@ def _limited(du, d_mx):
 
 
 def _check_bounded(problem, u, it):
-    if not (np.max(np.abs(u[2::3])) < math.pi / 2 and np.max(np.abs(u[0::3])) < 1.0):
+    """Divergence guard: every edge angle below 90 deg and the base no more than 1 m from the
+    snow surface (|h cos theta|)."""
+    theta = u[2::3]
+    if not (np.max(np.abs(theta)) < math.pi / 2
+            and np.max(np.abs(u[0::3] * np.cos(theta))) < 1.0):
         raise SolverError(f"Newton's method diverged at iteration {it}: edge angle "
-                          f"{math.degrees(float(np.max(np.abs(u[2::3])))):.4g} deg, |h| "
-                          f"{float(np.max(np.abs(u[0::3]))):.3g} m")
+                          f"{math.degrees(float(np.max(np.abs(theta)))):.4g} deg, "
+                          f"|h cos theta| {float(np.max(np.abs(u[0::3] * np.cos(theta)))):.3g} m")
 
 
 def newton(problem: StaticProblem, u, Mx: float, theta_target: float | None, tolerance: float,

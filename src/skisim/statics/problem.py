@@ -18,8 +18,9 @@ from .foundation import strip_integrals
 from .mesh import BAND, BeamMesh
 
 #: Bounds of a physically meaningful nodal state, used for the residual's round-off floor so that
-#: the floor cannot grow with a runaway iterate: |h| [m], |h'| [-], |theta| [rad].
-STATE_BOUNDS = (0.2, 1.0, np.pi / 2)
+#: the floor cannot grow with a runaway iterate: |h| [m] (h ~ w tan theta reaches ~5 m at
+#: 89.5 deg), |h'| [-], |theta| [rad].
+STATE_BOUNDS = (10.0, 1.0, np.pi / 2)
 
 
 @dataclass(frozen=True)

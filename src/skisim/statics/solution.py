@@ -11,6 +11,7 @@ import numpy as np
 from .certify import Certificate
 from .circle import fit_circle
 from .foundation import strip_integrals
+from .newton import NewtonResult
 from .problem import StaticProblem
 
 SUMMARY_KEYS = (
@@ -75,6 +76,13 @@ class PressureSolution:
     def edge_angle(self) -> float:
         """Edge angle at the binding. [rad]"""
         return self.problem.theta_b(self.u)
+
+    def holding_stiffness(self) -> float:
+        """dMx/dtheta_b [N m/rad] at this solution: positive on the stable branch, negative past
+        the fold (an edge angle prescribed there is an unstable equilibrium)."""
+        p = self.problem
+        jacobian = p.jacobian(p.point_state(self.u))
+        return NewtonResult(self.u, self.Mx, 0, 0.0, jacobian).holding_stiffness(p)
 
     def output_grid(self) -> OutputGrid:
         """The solution at ``n_elements * output_per_element + 1`` stations along the ski."""
