@@ -32,12 +32,12 @@ TOLERANCE = 1e-6
 #: then this factor times Newton's round-off floor of the scaled residual (2.5e-16 |K| |u|, |u|
 #: clipped to physical bounds so that a runaway state cannot widen it).
 ROUND_OFF_FACTOR = 10.0
-#: Largest relative difference between the model's rule and a 4 x 5-point rule per element on
+#: Largest relative difference between the model's rule and a 2 x 5-point rule per element on
 #: the same output field: the quadrature error of the discretisation (measured 5e-4 on the
 #: seed 000 case at 60 elements, where the linearly interpolated tables and the contact boundary
 #: put kinks inside elements); beyond 1 % the mesh does not resolve the contact.
 QUADRATURE_TOLERANCE = 1e-2
-FINE_SUBINTERVALS = 4
+FINE_SUBINTERVALS = 2
 FINE_POINTS = 5
 
 

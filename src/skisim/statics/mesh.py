@@ -105,8 +105,9 @@ class BeamMesh:
         """Precomputed sparse maps of the snow terms (the assembly is then a few sparse
         products, no per-iteration scatter):
 
-        * ``point_h``, ``point_theta`` (n_points_total, n_dofs): h and theta at the quadrature
-          points from the nodal unknowns;
+        * ``point_h``, ``point_theta`` (n_points_total, n_dofs), dense, and their transposes:
+          h and theta at the quadrature points from the nodal unknowns;
+        * ``stiffness_dense``: the linear stiffness K as a dense matrix (for K u);
         * ``band_scatter`` (band size, 4 n_points_total): the band-stored Jacobian from the four
           point coefficients [c_hh, c_htheta, c_thetah, c_thetatheta] (each weighted by the
           quadrature weight), i.e. sum_q c N_a N_b scattered into LAPACK band storage.
@@ -119,12 +120,13 @@ class BeamMesh:
         shape = (n_pts, self.n_dofs)
         maps = {}
         for name, n6 in (("point_h", nb6), ("point_theta", nt6)):
+            # dense: (a few hundred)^2 entries, and a dense product has no sparse-call overhead
             rows = np.broadcast_to(point[:, :, None], (ne, nq, 6))
             keep = n6 != 0
             maps[name] = scipy.sparse.csr_matrix(
-                (n6[keep], (rows[keep], dofs[keep])), shape=shape)
+                (n6[keep], (rows[keep], dofs[keep])), shape=shape).toarray()
             set_(self, name, maps[name])
-            set_(self, name + "_T", maps[name].T.tocsr())
+            set_(self, name + "_T", np.ascontiguousarray(maps[name].T))
         band_rows, cols, values = [], [], []
         band_index = self.band_index.reshape(ne, 6, 6)
         for term, (n1, n2) in enumerate(((nb6, nb6), (nb6, nt6), (nt6, nb6), (nt6, nt6))):
@@ -138,11 +140,11 @@ class BeamMesh:
         set_(self, "band_scatter", scipy.sparse.csr_matrix(
             (np.concatenate(values), (np.concatenate(band_rows), np.concatenate(cols))),
             shape=(size, 4 * n_pts)))
-        set_(self, "stiffness_csr", scipy.sparse.csr_matrix(
+        set_(self, "stiffness_dense", scipy.sparse.csr_matrix(
             (self.element_stiffness.ravel(),
              (np.broadcast_to(self.dofs[:, :, None], (ne, 6, 6)).ravel(),
               np.broadcast_to(self.dofs[:, None, :], (ne, 6, 6)).ravel())),
-            shape=(self.n_dofs, self.n_dofs)))
+            shape=(self.n_dofs, self.n_dofs)).toarray())
 
     # ------------------------------------------------------------------ assembly helpers
     def assemble_band(self, element_matrices) -> np.ndarray:

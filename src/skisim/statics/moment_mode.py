@@ -73,8 +73,8 @@ def point_of(problem: StaticProblem, result: NewtonResult) -> HoldingPoint:
     return HoldingPoint(problem.theta_b(result.u), result.Mx, slope, tangent, result)
 
 
-def hold_at(problem: StaticProblem, theta: float, tolerance: float, max_iterations: int,
-            warm: HoldingPoint | None = None) -> HoldingPoint:
+def edge_solve(problem: StaticProblem, theta: float, tolerance: float, max_iterations: int,
+               warm: HoldingPoint | None = None) -> NewtonResult:
     """Edge-angle solve at ``theta`` [rad], started from the predictor of a neighbouring path
     point if given, else from the conforming and then the rigid shape."""
     starts = [] if warm is None else [warm.predict(theta)]
@@ -87,13 +87,17 @@ def hold_at(problem: StaticProblem, theta: float, tolerance: float, max_iteratio
         while starts:
             u, mx = starts.pop(0)
             try:
-                result = newton(problem, u, mx, theta, tolerance, max_iterations)
+                return newton(problem, u, mx, theta, tolerance, max_iterations)
             except SolverError as exc:
                 errors.append(str(exc))
-                continue
-            return point_of(problem, result)
     raise SolverError(f"no edge-angle solution at {math.degrees(theta):.4g} deg: "
                       + "; ".join(errors))
+
+
+def hold_at(problem: StaticProblem, theta: float, tolerance: float, max_iterations: int,
+            warm: HoldingPoint | None = None) -> HoldingPoint:
+    """:func:`edge_solve` as a path point (with dMx/dtheta and the tangent)."""
+    return point_of(problem, edge_solve(problem, theta, tolerance, max_iterations, warm))
 
 
 def _on_stable_branch(problem, result) -> bool:

@@ -11,10 +11,29 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
+from scipy.linalg import lapack
 
 from .mesh import BAND
 from .problem import StaticProblem
+
+
+def band_solve(band: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve A x = rhs with A in LAPACK band storage (2 BAND + 1, n), by LAPACK dgbsv directly
+    (the scipy.linalg.solve_banded wrapper costs more than the factorisation at this size).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        A is singular.
+    """
+    n = band.shape[1]
+    ab = np.empty((3 * BAND + 1, n))
+    ab[:BAND] = 0.0
+    ab[BAND:] = band
+    _, _, x, info = lapack.dgbsv(BAND, BAND, ab, rhs, overwrite_ab=True)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"singular band matrix (dgbsv info {info})")
+    return x
 
 
 class SolverError(RuntimeError):
@@ -42,8 +61,7 @@ class NewtonResult:
         system at the solution. dMx/dtheta_b is positive on the stable branch and passes through
         zero at the fold (returned as 0.0 with a zero tangent where J is singular)."""
         try:
-            y = scipy.linalg.solve_banded((BAND, BAND), self.jacobian, problem.f_mx,
-                                          check_finite=False)
+            y = band_solve(self.jacobian, problem.f_mx)
         except (np.linalg.LinAlgError, ValueError):
             return 0.0, np.zeros_like(self.u)
         compliance = float(problem.theta_b_vector @ y)
@@ -59,9 +77,8 @@ class NewtonResult:
 def _newton_step(problem, J, R, u, theta_target):
     """Newton step (du, dMx) of the plain (Mx mode) or the bordered (edge-angle mode) system."""
     if theta_target is None:
-        return scipy.linalg.solve_banded((BAND, BAND), J, -R, check_finite=False), 0.0
-    rhs = np.column_stack([-R, problem.f_mx])
-    y = scipy.linalg.solve_banded((BAND, BAND), J, rhs, check_finite=False)
+        return band_solve(J, -R), 0.0
+    y = band_solve(J, np.column_stack([-R, problem.f_mx]))
     c = problem.theta_b_vector
     d_mx = (theta_target - c @ u - c @ y[:, 0]) / (c @ y[:, 1])
     return y[:, 0] + d_mx * y[:, 1], d_mx

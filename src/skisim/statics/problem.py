@@ -74,7 +74,7 @@ class StaticProblem:
         for i, bound in enumerate(STATE_BOUNDS):
             bounds[i::3] = bound
         self.state_bounds = bounds
-        self.abs_stiffness = abs(mesh.stiffness_csr)
+        self.abs_stiffness = np.abs(mesh.stiffness_dense)
 
     def _set_load(self, Fz: float, My: float) -> None:
         self.Fz, self.My = float(Fz), float(My)
@@ -109,7 +109,7 @@ class StaticProblem:
         m = self.mesh
         state = self.point_state(u)
         s, pw = state.strip, self.point_weight
-        R = (m.stiffness_csr @ u + m.point_h_T @ (pw * (s["F"] - state.weight_normal))
+        R = (m.stiffness_dense @ u + m.point_h_T @ (pw * (s["F"] - state.weight_normal))
              - m.point_theta_T @ (pw * s["T"]) - self.applied - Mx * self.f_mx)
         return R, state
 

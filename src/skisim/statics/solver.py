@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from ..specs import Ski, Snow, SpecError, StaticLoad
 from .certify import certify
 from .mesh import BeamMesh
-from .moment_mode import hold_at, solve_for_moment
+from .moment_mode import edge_solve, solve_for_moment
 from .newton import NewtonResult, SolverError
 from .problem import StaticProblem
 from .solution import SUMMARY_KEYS, PressureSolution
@@ -155,7 +155,7 @@ def solve_problem(problem: StaticProblem, load: StaticLoad, solver: PressureSolv
     tol, iters = solver.tolerance, solver.max_iterations
     if load.edge_angle is not None:
         theta = load.edge_angle
-        result = hold_at(problem, abs(theta), tol, iters, warm=warm).result
+        result = edge_solve(problem, abs(theta), tol, iters, warm=warm)
         negative = math.copysign(1.0, theta) < 0
     else:
         result = solve_for_moment(problem, abs(load.Mx), tol, iters)
