@@ -96,7 +96,7 @@ def test_certification_can_fail(xt165, monkeypatch):
         solve(xt165, snow, load)
     message = str(err.value)
     assert "failed certification (normal force" in message
-    assert "after 1 Newton iterations" in message and "scaled residual 0.001" in message
+    assert "Newton iterations" in message and "scaled residual 0.001" in message
 
 
 def test_too_few_iterations_is_a_solver_error(xt165):

@@ -127,11 +127,20 @@ def newton(problem: StaticProblem, u, Mx: float, theta_target: float | None, tol
     SolverError
         Singular Jacobian, divergence, failed line search, stagnation or no convergence.
     """
+    counter = [0]
+    try:
+        return _iterate(problem, u, Mx, theta_target, tolerance, max_iterations, counter)
+    finally:
+        problem.newton_iterations += counter[0]
+
+
+def _iterate(problem, u, Mx, theta_target, tolerance, max_iterations, counter) -> NewtonResult:
     R, state = problem.residual(u, Mx)
     J = problem.jacobian(state)
     norm = problem.scaled_norm(R, u, theta_target)
     damped = 0  # consecutive iterations whose line search cut the step below 1/1000
     for it in range(1, max_iterations + 1):
+        counter[0] = it
         target = max(tolerance, problem.residual_floor(u))
         try:
             du, d_mx = _limited(*_newton_step(problem, J, R, u, theta_target))

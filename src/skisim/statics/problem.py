@@ -77,6 +77,7 @@ class StaticProblem:
         self.abs_stiffness = np.abs(mesh.stiffness_dense)
 
     def _set_load(self, Fz: float, My: float) -> None:
+        self.newton_iterations = 0  # all Newton iterations spent on this problem (diagnostics)
         self.Fz, self.My = float(Fz), float(My)
         self.applied = self.Fz * self.f_fz + self.My * self.f_my
         self.force_ref = max(abs(self.Fz) + self.weight, 1.0)

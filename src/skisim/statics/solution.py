@@ -52,7 +52,7 @@ class PressureSolution:
     Mx : float
         Moment about the long axis, given or found. [N m]
     iterations : int
-        Newton iterations of the final solve.
+        All Newton iterations of the solve (every start, path point and polish).
     residual : float
         Scaled residual at the solution. [-]
     certificate : Certificate

@@ -170,11 +170,11 @@ def certified_solution(problem, load, result: NewtonResult, solver, t0) -> Press
     if not certificate.certified:
         raise SolverError(f"the solution failed certification ({certificate.failed}): "
                           f"equilibrium error {certificate.equilibrium_error:.3g} "
-                          f"(tolerance {certificate.tolerance:.3g}) after {result.iterations} "
-                          "Newton iterations, "
+                          f"(tolerance {certificate.tolerance:.3g}) after "
+                          f"{problem.newton_iterations} Newton iterations, "
                           f"scaled residual {result.residual:.3g}")
-    return PressureSolution(problem, result.u, result.Mx, result.iterations, result.residual,
-                            certificate, time.perf_counter() - t0, solver)
+    return PressureSolution(problem, result.u, result.Mx, problem.newton_iterations,
+                            result.residual, certificate, time.perf_counter() - t0, solver)
 
 
 def solve(ski: Ski, snow: Snow, load: StaticLoad,
