@@ -57,8 +57,8 @@ One file may serve several commands. With ``command`` given, a section the comma
 error, whichever command reads the file), then left out of the resolved config, which thus holds
 what the command runs with (and re-resolving it for the same command warns no more), and named
 in one warning per section: ``on_unused(messages)`` receives the list of messages such as
-``"[load] is not used by 'turn' (used by: pressure, carve, compare)"``; without ``on_unused`` each is a
-:class:`ConfigWarning` (``warnings.warn``).
+``"[load] is not used by 'turn' (used by: pressure, carve, compare)"``; without ``on_unused``
+each is a :class:`ConfigWarning` (``warnings.warn``).
 
 Modules that register sections are imported on demand from :data:`SECTION_MODULES` (a module that
 does not exist yet is skipped), so a config with ``[scenario]`` loads in a fresh worker process
