@@ -1,7 +1,9 @@
 """The ``skisim`` command line: thin subcommands, one module each in :mod:`skisim.commands`.
 
 Each ``skisim.commands.<name>`` module exposes ``register(subparsers)`` (returning its parser) and
-``run(args) -> int``. Exit status: 0 success; 2 bad input (``SpecError``/``ConfigError``, one line
+``run(args) -> int``. Only the chosen subcommand's module is imported (``skisim --help`` lists
+the one-line helps of :data:`COMMAND_HELP` and imports none), so start-up costs only what that
+command needs. Exit status: 0 success; 2 bad input (``SpecError``/``ConfigError``, one line
 ``error: ...`` on stderr, no traceback unless ``--debug``) or bad usage; 1 a solver failure
 (``skisim.statics.SolverError``, ``DivergenceError``: any RuntimeError subclass defined in skisim,
 one line ``error: SolverError: ...``); 130 interrupted. Other exceptions are bugs and show their
@@ -10,20 +12,57 @@ traceback.
 
 from __future__ import annotations
 
-import argparse
-import importlib
-import sys
+import time
+
+#: When this module was imported: the start of the process as far as skisim can tell
+#: (``perf_counter`` seconds); commands report ``startup_s`` from it.
+STARTED = time.perf_counter()
+
+import argparse  # noqa: E402  (after the start mark on purpose)
+import importlib  # noqa: E402
+import sys  # noqa: E402
+
+#: The subcommands in the order of ``skisim --help`` with their one-line helps (each module's
+#: ``register`` uses the same text; a test keeps them equal).
+COMMAND_HELP = {
+    "demo": "the default ski and seed 000's pressure case, with figures",
+    "ski": "properties of a ski (summary table, --json) and a figure along it",
+    "pressure": "static pressure distribution under an edged ski (seed 000)",
+    "model": "write the MuJoCo model (MJCF) of the configured sledge or skier",
+    "turn": "simulate the sledge's turn (seed 001) or the skier's turns (seed 002)",
+    "study": "run a parameter study (sweep) in parallel, cached and resumable",
+    "plot": "figures of a study: each metric against each swept key",
+    "report": "write a self-contained HTML report of a study or run directory",
+}
 
 #: The subcommand modules, in the order of ``skisim --help``.
-COMMAND_MODULES = ("demo", "ski", "pressure", "model", "turn", "study", "plot", "report")
+COMMAND_MODULES = tuple(COMMAND_HELP)
 
 
 def _load_commands() -> list:
+    """Every subcommand module (imported), in the order of :data:`COMMAND_MODULES`."""
     return [importlib.import_module(f"skisim.commands.{name}") for name in COMMAND_MODULES]
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The top-level parser with every available subcommand."""
+def _chosen_command(argv: list[str]) -> str | None:
+    """The subcommand named in ``argv``: the first word that is not an option (the top-level
+    options take no values)."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in COMMAND_HELP else None
+    return None
+
+
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The top-level parser.
+
+    Parameters
+    ----------
+    argv : list of str or None
+        The arguments to be parsed: only the subcommand they name gets its full parser (its
+        module is imported); the others are listed with their one-line help. None: every
+        subcommand gets its full parser (all command modules are imported).
+    """
     from skisim import __version__
 
     parser = argparse.ArgumentParser(
@@ -34,9 +73,18 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
-    for module in _load_commands():
-        sub = module.register(subparsers)
-        sub.set_defaults(_run=module.run)
+    if argv is None:
+        modules = dict(zip(COMMAND_MODULES, _load_commands(), strict=True))
+    else:
+        chosen = _chosen_command(argv)
+        modules = {chosen: importlib.import_module(f"skisim.commands.{chosen}")} if chosen else {}
+    for name in COMMAND_MODULES:
+        module = modules.get(name)
+        if module is None:
+            subparsers.add_parser(name, help=COMMAND_HELP.get(name))
+        else:
+            sub = module.register(subparsers)
+            sub.set_defaults(_run=module.run)
     return parser
 
 
@@ -48,29 +96,35 @@ def _is_solver_error(exc: BaseException) -> bool:
         for cls in type(exc).__mro__)
 
 
+def _is_spec_error(exc: BaseException) -> bool:
+    """Bad input (:class:`skisim.specs.SpecError` or a subclass). skisim.specs is imported only
+    when one was raised (then it is loaded already)."""
+    specs = sys.modules.get("skisim.specs")
+    return specs is not None and isinstance(exc, specs.SpecError)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the exit status (the console script exits with it)."""
-    from skisim.specs import SpecError
-
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
     try:
-        parser = build_parser()
+        parser = build_parser(argv)
         args = parser.parse_args(argv)
+        args.started = STARTED
         debug = debug or bool(getattr(args, "debug", False))
         return int(args._run(args) or 0)
     except SystemExit as exc:  # argparse: --help, --version, usage errors
         code = exc.code
         return code if isinstance(code, int) else (0 if code is None else 2)
-    except SpecError as exc:
-        if debug:
-            raise
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
     except Exception as exc:
+        if _is_spec_error(exc):
+            if debug:
+                raise
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
         if _is_solver_error(exc) and not debug:
             print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr)
             return 1

@@ -1,4 +1,5 @@
-"""Config sections of the dynamics, api.run("turn"), the MJCF export."""
+"""Config sections of the dynamics, the sledge's specs (skisim.cases.turn), api.run("turn"),
+the MJCF export."""
 
 import math
 
@@ -6,7 +7,7 @@ import mujoco
 import pytest
 
 from skisim import api
-from skisim.dynamics.run import sledge_mjcf, specs_from_config
+from skisim.cases.turn import sledge_specs
 from skisim.io.config import load_config
 from skisim.specs import SpecError
 
@@ -14,14 +15,17 @@ BASE = {"ski": {"preset": "carver170"}, "snow": {"preset": "seed001"}}
 
 
 def test_turn_keys_resolve_to_specs():
-    cfg = load_config({**BASE, "scenario": {"edge_angle": "55 deg", "v0": "5 m/s",
-                                            "start_angle_deg": 39, "duration": "2 s",
-                                            "stiffness_scale": 0.5},
+    cfg = load_config({"ski": {"preset": "carver170", "EI_scale": 0.5},
+                       "snow": {"preset": "seed001"},
+                       "scenario": {"edge_angle": "55 deg", "v0": "5 m/s",
+                                    "start_angle_deg": 39, "duration": "2 s"},
                        "slope": {"inclination": "20 deg"},
                        "sledge": {"mass": "80 kg", "drag_area": 0.3}}, command="turn")
-    s = specs_from_config(cfg)
+    s = sledge_specs(cfg)
     assert s["scenario"].edge_angle == pytest.approx(math.radians(55))
-    assert s["scenario"].v0 == 5.0 and s["scenario"].stiffness_scale == 0.5
+    assert s["scenario"].v0 == 5.0 and s["scenario"].stiffness_scale == 1.0
+    real = api.build_ski(load_config(BASE, command="turn"))
+    assert list(s["ski"].EI) == list(real.EI * 0.5) and list(s["ski"].GJ) == list(real.GJ)
     assert s["slope"].inclination == pytest.approx(math.radians(20))
     assert s["sledge"].mass == 80.0 and s["sledge"].drag_area == 0.3
     assert s["snow"].mu0 == 0.07 and s["snow"].mu1 == 0.0
@@ -65,6 +69,28 @@ def test_api_run_turn_returns_summary_and_dataset():
 
 def test_mjcf_export_compiles_again():
     cfg = load_config(BASE, command="model")
-    xml = sledge_mjcf(cfg)
+    xml = api.mjcf(cfg)
     model = mujoco.MjModel.from_xml_string(xml)
     assert model.nv == 6 + 2 * 2 * 18       # free frame + two 19-segment skis, 2 hinges/joint
+
+
+def test_scenario_stiffness_scale_is_a_deprecated_alias_of_the_ski_EI_scale():
+    legacy = load_config({**BASE, "scenario": {"stiffness_scale": 2.0}}, command="turn")
+    with pytest.warns(DeprecationWarning, match="scenario. stiffness_scale is deprecated"):
+        old = sledge_specs(legacy)
+    new = sledge_specs(load_config({"ski": {"preset": "carver170", "EI_scale": 2.0},
+                                    "snow": {"preset": "seed001"}}, command="turn"))
+    assert list(old["ski"].EI) == list(new["ski"].EI) and list(old["ski"].GJ) == list(new["ski"].GJ)
+    assert old["scenario"] == new["scenario"] and old["scenario"].stiffness_scale == 1.0
+    # an unset alias stays out of the resolved config
+    assert "stiffness_scale" not in load_config(BASE, command="turn")["scenario"]
+
+
+def test_scenario_stiffness_factors_in_the_specs_warn():
+    from skisim.specs import TurnScenario
+    from skisim.specs.skier import SequenceScenario
+
+    with pytest.warns(DeprecationWarning, match="TurnScenario.stiffness_scale"):
+        TurnScenario(stiffness_scale=0.5)
+    with pytest.warns(DeprecationWarning, match="SequenceScenario.stiffness_scale_GJ"):
+        SequenceScenario(stiffness_scale_GJ=1.2)

@@ -1,10 +1,10 @@
-"""Config -> specs of the skier (the resolved dict the CLI hands to run_skier_case)."""
+"""Config -> specs of the skier (skisim.cases.turn.skier_specs) and the skier's turn case."""
 
 import math
 
 import pytest
 
-from skisim.io.skier_config import specs_from_config
+from skisim.cases.turn import run_turn, skier_specs
 from skisim.specs import SpecError
 
 
@@ -21,12 +21,13 @@ def _cfg(**changes):
     return cfg
 
 
-def test_specs_from_config_maps_every_section():
-    specs = specs_from_config(_cfg(scenario__stiffness_scale=1.2))
+def test_skier_specs_map_every_section():
+    specs = skier_specs(_cfg(ski__EI_scale=1.2))
     assert specs["ski"].name == "xt165"
+    assert specs["ski"].provenance.endswith("EI x1.2, GJ x1")
     assert specs["snow"].shear_strength == 3.0e4
     assert specs["slope"].inclination == pytest.approx(math.radians(15.0))
-    assert specs["scenario"].duration == 2.0 and specs["scenario"].stiffness_scale_EI == 1.2
+    assert specs["scenario"].duration == 2.0 and specs["scenario"].stiffness_scale_EI == 1.0
     assert specs["skier"].drag_area == 0.6
     assert specs["program"].outer == pytest.approx(math.radians(40.0))
     assert specs["solver"].segment_layout == "shovel" and specs["solver"].segments == 19
@@ -34,17 +35,15 @@ def test_specs_from_config_maps_every_section():
 
 def test_bad_values_name_the_field():
     with pytest.raises(SpecError, match="scenario.first_turn"):
-        specs_from_config(_cfg(scenario__first_turn="up"))
+        skier_specs(_cfg(scenario__first_turn="up"))
     with pytest.raises(SpecError, match="skier.mass"):
-        specs_from_config(_cfg(skier__mass=-1.0))
+        skier_specs(_cfg(skier__mass=-1.0))
 
 
-def test_run_skier_case_returns_the_issue_4_json_keys():
+def test_skier_turn_case_returns_the_issue_4_json_keys():
     import json
 
-    from skisim.dynamics.skier import run_skier_case
-
-    summary, ds = run_skier_case(_cfg(scenario__duration=0.4))
+    summary, ds = run_turn(_cfg(scenario__duration=0.4))
     for key in ("turns", "turn_count", "fall_line_distance_m", "penetration_range_m",
                 "simulated_s", "wall_time_s", "status"):
         assert key in summary

@@ -24,7 +24,7 @@ def fake_turn(command, config):
     """Turn-like metrics that depend on the case (radius grows with speed, falls with angle)."""
     scenario = config["scenario"]
     radius = 12.5 * math.cos(scenario["edge_angle"]) * (1 + 0.1 * scenario["v0"])
-    return {"turn_radius_m": radius * scenario["stiffness_scale"] ** 0.1,
+    return {"turn_radius_m": radius * config["ski"]["EI_scale"] ** 0.1,
             "howe_radius_m": 12.5 * math.cos(scenario["edge_angle"]),
             "howe_radius_4mm_m": 12.0 * math.cos(scenario["edge_angle"]),
             "mean_penetration_m": 0.004, "status": "completed"}

@@ -25,13 +25,13 @@ SEED000_PRESSURE_CONFIG = {
 #: Seed 001's reference turn: the sledge on the real ski (carver170), 35 deg, v0 = 1 m/s, 7.5 s.
 SEED001_TURN_CONFIG = {
     "title": "seed 001 sledge, real ski, 35 deg, v0 = 1 m/s",
-    "ski": {"preset": "carver170"},
+    "ski": {"preset": "carver170", "EI_scale": 1.0},
     "snow": {"preset": "seed001", "hardness": "0.01 N/mm^3", "shear_strength": "0.030 MPa",
              "mu0": 0.07, "mu1": 0.0},
     "slope": {"inclination": "15 deg"},
     "sledge": {"mass": "75 kg", "drag_area": 0.0},
     "scenario": {"model": "sledge", "edge_angle": "35 deg", "v0": "1 m/s",
-                 "start_angle": "39 deg", "duration": "7.5 s", "stiffness_scale": 1.0},
+                 "start_angle": "39 deg", "duration": "7.5 s"},
 }
 
 
@@ -75,7 +75,7 @@ def run(args) -> int:
         write_pressure_results(summary, ds, out)
         result = {"ski": ski_summary(ski), "pressure": summary, "out": str(out)}
         if not args.no_turn:
-            result["turn"] = _turn(out, progress=None)[0]
+            result["turn"] = _turn(out, getattr(args, "started", None), progress=False)[0]
         _common.emit_json(result)
         return 0
     print("skisim demo: the default ski and seed 000's static load case\n")
@@ -87,7 +87,7 @@ def run(args) -> int:
     if not args.no_turn:
         print("\nSeed 001 case: the sledge's turn on the real ski (carver170), edge angle 35 deg, "
               "v0 = 1 m/s, 15 deg slope")
-        summary, paths = _turn(out, progress=True)
+        summary, paths = _turn(out, getattr(args, "started", None), progress=True)
         from .turn import turn_rows
 
         _common.print_table(turn_rows(summary), title="Sledge turn (seed 001)")
@@ -100,17 +100,13 @@ def run(args) -> int:
     return 0
 
 
-def _turn(out, progress):
-    """Seed 001's sledge turn into ``out/turn``: (summary, written paths)."""
-    import json
-
-    from skisim.dynamics.run import run_turn_config
+def _turn(out, started, progress: bool):
+    """Seed 001's sledge turn into ``out/turn``: (summary, written paths); ``started`` is the
+    process start mark of :mod:`skisim.cli` (None: no ``startup_s``)."""
     from skisim.io.config import load_config
 
-    from .turn import write_turn_results
+    from .turn import run_timed, write_turn_results
 
     cfg = load_config(SEED001_TURN_CONFIG, command="turn")
-    summary, ds = run_turn_config(cfg, progress=progress)
-    ds.attrs["config"] = json.dumps(cfg, sort_keys=True)
-    ds.attrs["command"] = "turn"
+    summary, ds = run_timed(cfg, started, progress=progress)
     return summary, write_turn_results(summary, ds, out / "turn")

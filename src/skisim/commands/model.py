@@ -24,10 +24,10 @@ def register(subparsers):
 
 def run(args) -> int:
     import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
-    from skisim.dynamics.run import sledge_mjcf
+    from skisim import api
 
     cfg = _common.config_from_args(args, command="model")
-    xml = sledge_mjcf(cfg)
+    xml = api.mjcf(cfg)
     if args.mjcf:
         path = Path(args.mjcf)
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -55,10 +55,12 @@ def write_pressure_results(summary: dict, ds, out) -> list:
 
 
 def solve_and_report(cfg: dict, out=None, json_output: bool = False):
-    """Run the pressure case of ``cfg``, print the summary, write results into ``out``."""
+    """Run the pressure case of ``cfg``, print the summary, write results into ``out``.
+
+    The Dataset is built only when ``out`` is given (otherwise ``ds`` is None)."""
     from skisim import api
 
-    summary, ds = api.run("pressure", cfg)
+    summary, ds = api.run("pressure", cfg, dataset=out is not None)
     paths = write_pressure_results(summary, ds, out) if out is not None else []
     if json_output:
         _common.emit_json(summary)

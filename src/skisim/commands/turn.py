@@ -19,8 +19,16 @@ _ROWS = (
     ("inner_lift_off_fraction", "inner ski lifted (time share)", 100.0, "%"),
     ("final_speed_m_s", "final speed", 1.0, "m/s"),
     ("simulated_s", "simulated", 1.0, "s"),
-    ("wall_time_s", "wall time", 1.0, "s"),
-    ("wall_per_simulated", "wall s per simulated s", 1.0, ""),
+)
+
+#: The wall times of a turn (both models): the phases, then the total the user waited for.
+_TIME_ROWS = (
+    ("startup_s", "start-up (process start to the case)", 1.0, "s"),
+    ("build_s", "specs and ski", 1.0, "s"),
+    ("settle_s", "model build and settling", 1.0, "s"),
+    ("run_s", "run", 1.0, "s"),
+    ("wall_time_s", "wall time of the case", 1.0, "s"),
+    ("wall_per_simulated", "run: wall s per simulated s", 1.0, ""),
 )
 
 
@@ -38,7 +46,52 @@ def register(subparsers):
 
 
 def turn_rows(summary: dict) -> list[tuple[str, str]]:
-    return _common.summary_rows(summary, _ROWS)
+    """Table rows of a sledge turn's summary (results, then the wall times)."""
+    return _common.summary_rows(summary, _ROWS + _TIME_ROWS)
+
+
+class ProgressBar:
+    """A tqdm bar over the simulated time: ``progress(done_s, total_s)`` for
+    :func:`skisim.api.run`; ``close()`` when the case ends (also when it stopped early).
+
+    Parameters
+    ----------
+    total_s : float
+        Simulated time of the case. [s]
+    """
+
+    def __init__(self, total_s: float):
+        from tqdm import tqdm
+
+        self._bar = tqdm(total=round(total_s, 2), unit="s sim", leave=False, mininterval=0.5,
+                         bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s "
+                                    "[{elapsed}<{remaining}]")
+
+    def __call__(self, done_s: float, total_s: float) -> None:
+        self._bar.update(round(done_s, 2) - self._bar.n)   # tqdm throttles the redraws
+
+    def close(self) -> None:
+        self._bar.close()
+
+
+def run_timed(cfg: dict, started: float | None, progress: bool):
+    """``api.run("turn", cfg)`` with a progress bar (``progress``) and ``startup_s`` (the wall
+    time from ``started``, the process start mark of :mod:`skisim.cli`, to the case) added to
+    the summary when ``started`` is known."""
+    import time
+
+    from skisim import api
+
+    bar = ProgressBar(cfg["scenario"]["duration"]) if progress else None
+    case_start = time.perf_counter()
+    try:
+        summary, ds = api.run("turn", cfg, progress=bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    if started is not None:
+        summary["startup_s"] = case_start - started
+    return summary, ds
 
 
 def write_turn_results(summary: dict, ds, out) -> list:
@@ -63,11 +116,11 @@ _SEQUENCE_ROWS = (
     ("speed_start_m_s", "speed at the start", 1.0, "m/s"),
     ("speed_end_m_s", "speed at the end", 1.0, "m/s"),
     ("simulated_s", "simulated", 1.0, "s"),
-    ("wall_time_s", "wall time", 1.0, "s"),
 )
 
 
 def sequence_rows(summary: dict) -> list[tuple[str, str]]:
+    """Table rows of a skier sequence's summary (results, turns, then the wall times)."""
     rows = _common.summary_rows(summary, _SEQUENCE_ROWS)
     lo_hi = summary.get("penetration_range_m")
     if lo_hi:
@@ -78,7 +131,7 @@ def sequence_rows(summary: dict) -> list[tuple[str, str]]:
         rows.append((f"turn {i}: mean radius / max deviation",
                      f"{_common.format_value(turn['mean_radius_m'])} m / "
                      f"{_common.format_value(turn['max_deviation_m'] * 100)} cm"))
-    return rows
+    return rows + _common.summary_rows(summary, _TIME_ROWS)
 
 
 def write_sequence_results(summary: dict, ds, ski, out) -> list:
@@ -97,16 +150,11 @@ def write_sequence_results(summary: dict, ds, ski, out) -> list:
 
 
 def run(args) -> int:
-    import json
-
     import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
-    from skisim.dynamics.run import run_turn_config
 
     cfg = _common.config_from_args(args, command="turn")
-    duration = cfg.get("scenario", {}).get("duration", 7.5)
-    summary, ds = run_turn_config(cfg, progress=True if duration > 2.0 else None)
-    ds.attrs["config"] = json.dumps(cfg, sort_keys=True)
-    ds.attrs["command"] = "turn"
+    summary, ds = run_timed(cfg, getattr(args, "started", None),
+                            progress=cfg["scenario"]["duration"] > 2.0)
     skier = cfg.get("scenario", {}).get("model") == "skier"
     paths = []
     if args.out is not None:

@@ -53,7 +53,9 @@ class ScenarioSection(ConfigSection):
     """``[scenario]``: the turn. ``model = "sledge"`` (seed 001, defaults of
     :class:`skisim.specs.dynamics.TurnScenario`) or ``"skier"`` (seed 002's sequence of turns,
     defaults of :class:`skisim.specs.skier.SequenceScenario`: 13 s from 6 m/s). Keys that belong
-    to the other model are rejected."""
+    to the other model are rejected. ``stiffness_scale`` is a deprecated alias of
+    ``[ski] EI_scale`` (the case layer, :mod:`skisim.cases.turn`, folds it into the ski with a
+    warning); it stays in the resolved config only when given."""
 
     model: Literal["sledge", "skier"] = "sledge"
     edge_angle: Quantity("angle", lower=0.0, upper=math.pi / 2, upper_open=True,
@@ -63,7 +65,7 @@ class ScenarioSection(ConfigSection):
                           hint="sledge only; 0 = skis down the fall line") = None
     duration: Quantity("time", positive=True) = None
     stiffness_scale: Quantity("dimensionless", positive=True,
-                              hint="factor on EI: soft 0.5, real 1, stiff 2") = None
+                              hint="deprecated alias of [ski] EI_scale") = None
     edges: Literal["uphill", "downhill"] | None = None
     first_turn: Literal["left", "right"] | None = None
 
@@ -75,11 +77,10 @@ class ScenarioSection(ConfigSection):
         if self.model == "sledge":
             defaults = {"edge_angle": math.radians(35.0), "v0": 1.0,
                         "start_angle": math.radians(39.0), "duration": 7.5,
-                        "stiffness_scale": 1.0, "edges": "uphill"}
+                        "edges": "uphill"}
             other = self._SKIER_ONLY
         else:
-            defaults = {"v0": 6.0, "duration": 13.0, "stiffness_scale": 1.0,
-                        "first_turn": "left"}
+            defaults = {"v0": 6.0, "duration": 13.0, "first_turn": "left"}
             other = self._SLEDGE_ONLY
         for key in other:
             if values.get(key) is not None:
@@ -89,6 +90,8 @@ class ScenarioSection(ConfigSection):
         for key, value in defaults.items():
             if values.get(key) is None:
                 values[key] = value
+        if values.get("stiffness_scale") is None:
+            values.pop("stiffness_scale", None)  # the deprecated alias only when given
         return values
 
 

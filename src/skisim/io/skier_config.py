@@ -1,12 +1,12 @@
-"""Config sections of the seed-002 skier: ``[skier]`` and ``[program]``, and the specs they give.
+"""Config sections of the seed-002 skier: ``[skier]`` and ``[program]``.
 
 Importing this module registers both sections for the ``turn`` command (they are optional:
 unset keys take the defaults of :class:`skisim.specs.skier.Skier` and
-:class:`skisim.specs.skier.EdgeProgram`). :func:`specs_from_config` turns a resolved config
-(SI units, radians) into the keyword arguments of
-:func:`skisim.dynamics.skier.simulate_sequence`. The sequence's run settings are read from
-``[scenario]`` (``duration``, ``v0``, ``first_turn``, ``stiffness_scale``/``EI_scale``,
-``GJ_scale``), whose section model belongs to the dynamics config.
+:class:`skisim.specs.skier.EdgeProgram`). :func:`skisim.cases.turn.skier_specs` turns a
+resolved config (SI units, radians) into the keyword arguments of
+:func:`skisim.dynamics.skier.simulate_sequence`; the sequence's run settings are read from
+``[scenario]`` (``duration``, ``v0``, ``first_turn``), whose section model belongs to the
+dynamics config. The ski's stiffness is scaled in ``[ski]`` (``EI_scale``, ``GJ_scale``).
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import math
 
 from skisim.io.config import ConfigSection, Quantity, register_section
 
-__all__ = ["SkierSection", "ProgramSection", "specs_from_config"]
+__all__ = ["SkierSection", "ProgramSection"]
 
 
 class SkierSection(ConfigSection):
@@ -54,44 +54,3 @@ class ProgramSection(ConfigSection):
 register_section("skier", SkierSection, commands=("turn",))
 register_section("program", ProgramSection, commands=("turn",))
 
-
-def _given(section) -> dict:
-    return {k: v for k, v in (section or {}).items() if v is not None}
-
-
-def specs_from_config(cfg: dict) -> dict:
-    """Keyword arguments of ``simulate_sequence`` from a resolved config dict (SI units).
-
-    Returns ``ski``, ``snow``, ``slope``, ``skier``, ``program``, ``scenario``, ``solver``
-    (the ``[dynamics]`` keys of :class:`DynamicsSolver` over the skier's defaults) and
-    ``contact`` (``[contact]``).
-    """
-    from skisim.api import build_ski, build_snow
-    from skisim.specs import Slope
-    from skisim.specs.dynamics import ContactSettings
-    from skisim.specs.skier import EdgeProgram, SequenceScenario, Skier, default_skier_solver
-
-    scenario_cfg = _given(cfg.get("scenario"))
-    scenario_keys = {"duration": "duration", "v0": "v0", "first_turn": "first_turn",
-                     "stiffness_scale": "stiffness_scale_EI", "EI_scale": "stiffness_scale_EI",
-                     "GJ_scale": "stiffness_scale_GJ"}
-    scenario = SequenceScenario(**{scenario_keys[k]: v for k, v in scenario_cfg.items()
-                                   if k in scenario_keys})
-    slope_cfg = _given(cfg.get("slope"))
-    solver_fields = {"timestep", "integrator", "segments", "segment_layout",
-                     "joint_damping_ratio", "settle_time", "settle_damping",
-                     "settle_joint_damping_factor", "record_interval", "check_interval",
-                     "max_speed"}
-    solver = default_skier_solver(**{k: v for k, v in _given(cfg.get("dynamics")).items()
-                                     if k in solver_fields})
-    contact = ContactSettings(**_given(cfg.get("contact")))
-    return {
-        "ski": build_ski(cfg),
-        "snow": build_snow(cfg),
-        "slope": Slope(slope_cfg.get("inclination", math.radians(15.0))),
-        "skier": Skier(**_given(cfg.get("skier"))),
-        "program": EdgeProgram(**_given(cfg.get("program"))),
-        "scenario": scenario,
-        "solver": solver,
-        "contact": contact,
-    }

@@ -7,6 +7,7 @@ Model specs (:class:`Sledge`, :class:`TurnScenario`, :class:`ContactSettings`) d
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 from ._checks import finite as _finite
@@ -14,6 +15,12 @@ from ._checks import positive as _pos
 from .ski import SpecError
 
 __all__ = ["Sledge", "TurnScenario", "Scenario", "ContactSettings", "DynamicsSolver"]
+
+
+def _deprecated_scale(field: str, instead: str) -> None:
+    """Warn that a scenario's stiffness factor is deprecated (the ski carries its stiffness)."""
+    warnings.warn(f"{field} is deprecated: scale the ski instead ({instead}; in a config "
+                  "[ski] EI_scale / GJ_scale)", DeprecationWarning, stacklevel=4)
 
 
 @dataclass(frozen=True)
@@ -74,7 +81,7 @@ class TurnScenario:
     Parameters
     ----------
     model : str
-        "sledge" (the only model of issue 3).
+        "sledge" (the skier's sequence of turns is :class:`skisim.specs.skier.SequenceScenario`).
     edge_angle : float
         Edge angle theta of both skis, fixed by the frame. [rad]
     v0 : float
@@ -85,7 +92,9 @@ class TurnScenario:
     duration : float
         Simulated time after the start. [s]
     stiffness_scale : float
-        Factor on the ski's bending stiffness EI (seed 001: soft 0.5, real 1, stiff 2). [-]
+        Deprecated (a :class:`DeprecationWarning` when not 1): a factor on the ski's bending
+        stiffness EI. Scale the ski instead, ``ski.scaled(EI=...)`` or the config's
+        ``[ski] EI_scale`` (seed 001's ski types: soft 0.5, real 1, stiff 2). [-]
     edges : str
         "uphill": the skis stand on their uphill edges and turn away from the fall line (the
         start that loads the shear from the start, ``docs/theory/sledge.md``); "downhill": on
@@ -102,7 +111,8 @@ class TurnScenario:
 
     def __post_init__(self):
         if self.model != "sledge":
-            raise SpecError("scenario.model", self.model, "only 'sledge' is implemented")
+            raise SpecError("scenario.model", self.model,
+                            "must be 'sledge' (the skier's turns are a SequenceScenario)")
         theta = _finite("scenario.edge_angle", self.edge_angle)
         if not 0 <= theta < math.pi / 2:
             raise SpecError("scenario.edge_angle", f"{math.degrees(theta):g} deg",
@@ -116,6 +126,8 @@ class TurnScenario:
         object.__setattr__(self, "duration", _pos("scenario.duration", self.duration))
         object.__setattr__(self, "stiffness_scale",
                            _pos("scenario.stiffness_scale", self.stiffness_scale))
+        if self.stiffness_scale != 1:
+            _deprecated_scale("TurnScenario.stiffness_scale", "ski.scaled(EI=...)")
         if self.edges not in ("uphill", "downhill"):
             raise SpecError("scenario.edges", self.edges, "must be 'uphill' or 'downhill'")
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from ._checks import finite as _finite
 from ._checks import positive as _pos
-from .dynamics import DynamicsSolver
+from .dynamics import DynamicsSolver, _deprecated_scale
 from .ski import SpecError
 
 __all__ = ["Skier", "EdgeProgram", "SequenceScenario", "default_skier_solver"]
@@ -224,8 +224,9 @@ class SequenceScenario:
     first_turn : str
         "left" or "right": direction of the first turn.
     stiffness_scale_EI, stiffness_scale_GJ : float
-        Uniform factors on the ski's EI and GJ (the Table-1 variants use profile changes
-        instead, see :mod:`skisim.studies.seed002`). [-]
+        Deprecated (a :class:`DeprecationWarning` when not 1): uniform factors on the ski's EI
+        and GJ. Scale the ski instead, ``ski.scaled(EI=..., GJ=...)`` or the config's
+        ``[ski] EI_scale`` / ``GJ_scale`` (what :mod:`skisim.studies.seed002` sweeps). [-]
     start_yaw_rate : bool
         Start with the yaw rate of a carved turn v / (r_s cos theta) (True) or none.
     """
@@ -244,6 +245,8 @@ class SequenceScenario:
             raise SpecError("scenario.first_turn", self.first_turn, "must be 'left' or 'right'")
         for name in ("stiffness_scale_EI", "stiffness_scale_GJ"):
             object.__setattr__(self, name, _pos(f"scenario.{name}", getattr(self, name)))
+            if getattr(self, name) != 1:
+                _deprecated_scale(f"SequenceScenario.{name}", "ski.scaled(EI=..., GJ=...)")
 
 
 def default_skier_solver(**changes) -> DynamicsSolver:

@@ -1,5 +1,8 @@
 """Seed 001's Table 1 as a study: 3 stiffness scales x 3 edge angles x 2 initial speeds.
 
+The ski types are ``ski.EI_scale`` = 0.5, 1, 2 (soft, real, stiff: seed 001 varies the bending
+stiffness only).
+
 ``skisim study seed001-table1`` runs :data:`STUDY` through the general runner
 (:mod:`skisim.studies.runner`); each case is ``api.run("turn", config)``, a pure function of its
 config. :func:`postprocess` writes ``seed001_table1.csv`` and ``seed001_table1.md``: the model's
@@ -33,13 +36,13 @@ SKI_TYPES = {0.5: "soft", 1.0: "real", 2.0: "stiff"}
 #: The base case: examples/seed001_sledge.toml (real ski, 35 deg, v0 = 1 m/s).
 BASE_CONFIG = {
     "title": "seed 001 Table 1 case",
-    "ski": {"preset": "carver170"},
+    "ski": {"preset": "carver170", "EI_scale": 1.0},
     "snow": {"preset": "seed001", "hardness": 1.0e7, "shear_strength": 3.0e4, "mu0": 0.07,
              "mu1": 0.0},
     "slope": {"inclination": math.radians(15.0)},
     "sledge": {"mass": 75.0, "drag_area": 0.0},
     "scenario": {"model": "sledge", "edge_angle": math.radians(35.0), "v0": 1.0,
-                 "start_angle": math.radians(39.0), "duration": 7.5, "stiffness_scale": 1.0},
+                 "start_angle": math.radians(39.0), "duration": 7.5},
 }
 
 STUDY = {
@@ -49,7 +52,7 @@ STUDY = {
                    "edge angles 15/35/55 deg and v0 = 1, 5 m/s",
     "base": BASE_CONFIG,
     "axes": {
-        "scenario.stiffness_scale": [0.5, 1.0, 2.0],
+        "ski.EI_scale": [0.5, 1.0, 2.0],
         "scenario.edge_angle": [math.radians(15.0), math.radians(35.0), math.radians(55.0)],
         "scenario.v0": [1.0, 5.0],
     },
@@ -88,10 +91,12 @@ def comparison_rows(ds) -> list[dict]:
     Parameters
     ----------
     ds : xarray.Dataset
-        The study dataset (dimension ``case``, coordinates ``scenario.stiffness_scale``,
+        The study dataset (dimension ``case``, coordinates ``ski.EI_scale`` (or
+        ``scenario.stiffness_scale`` in a study run before that alias was deprecated),
         ``scenario.edge_angle`` [rad], ``scenario.v0`` [m/s], the turn summary metrics).
     """
-    scale = ds["scenario.stiffness_scale"].values
+    axis = "ski.EI_scale" if "ski.EI_scale" in ds.variables else "scenario.stiffness_scale"
+    scale = ds[axis].values
     theta = ds["scenario.edge_angle"].values
     v0 = ds["scenario.v0"].values
     rows = []

@@ -2,12 +2,12 @@
 
 ``skisim study seed002-table1`` runs :data:`STUDY` through the general runner; each case is
 ``api.run("turn", config)`` with ``[scenario] model = "skier"`` (a pure function of its config,
-:func:`skisim.dynamics.skier.run_skier_case`). Axes:
+:func:`skisim.cases.turn.run_turn`). Axes:
 
-- ski stiffness: EI and GJ together x0.8, x1.0, x1.2, plus the variants that change only the
-  bending (EI x0.8 / x1.2, GJ measured) or only the torsional stiffness (GJ x0.8 / x1.2, EI
-  measured; seed 002: "varied
-  bending stiffness and torsional stiffness of the measurement"). Seed 002 Fig. 4 varies the
+- ski stiffness (``ski.EI_scale`` and ``ski.GJ_scale``): EI and GJ together x0.8, x1.0,
+  x1.2, plus the variants that change only the bending (EI x0.8 / x1.2, GJ measured) or only
+  the torsional stiffness (GJ x0.8 / x1.2, EI measured; seed 002: "varied bending stiffness
+  and torsional stiffness of the measurement"). Seed 002 Fig. 4 varies the
   stiffness by up to +-20 % "relative to the maximum of the stiffness data"; its figure is not
   public, so the variation is taken as a factor 1 +- 0.2 on the whole distribution (which is
   +-20 % of the maximum at the maximum). Documented in ``docs/theory/skier.md``;

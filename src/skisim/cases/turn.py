@@ -1,0 +1,175 @@
+"""The ``turn`` case: a resolved config -> the specs of the sledge (seed 001) or the skier
+(seed 002) -> the simulation -> ``(summary, Dataset)``.
+
+``run_turn(cfg, progress=None)`` is what ``skisim.api.run("turn", cfg)`` dispatches to (a pure
+function of the config, so a study can run it in a worker process); ``[scenario] model``
+chooses :func:`sledge_specs` + :func:`skisim.dynamics.simulate_turn` or :func:`skier_specs` +
+:func:`skisim.dynamics.skier.simulate_sequence`.
+
+Stiffness scaling has one meaning: ``[ski] stiffness_scale`` (EI and GJ), ``EI_scale`` and
+``GJ_scale`` scale the ski before the model is built, for every command. The older
+``[scenario] stiffness_scale`` (a factor on EI only) is a deprecated alias: it is multiplied into
+the ski's EI factor here, with a :class:`DeprecationWarning`. The sledge's Dataset records the
+ski's total EI factor in ``attrs["stiffness_scale"]``.
+
+Times in the summary (wall clock of this process) [s]: ``wall_time_s`` is the whole case (spec
+building, model build, settling, run, results); ``build_s`` the specs and the ski,
+``settle_s`` the model build and the settling at rest, ``run_s`` the simulated run;
+``wall_per_simulated`` is the run phase's wall time per simulated second.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Mapping
+
+from skisim.specs import Slope
+from skisim.specs.dynamics import ContactSettings, DynamicsSolver, Sledge, TurnScenario
+from skisim.specs.skier import EdgeProgram, SequenceScenario, Skier, default_skier_solver
+
+from .common import CaseClock, build_ski, build_snow, given, stiffness_factors
+
+__all__ = ["run_turn", "sledge_specs", "skier_specs", "model_of", "ski_of"]
+
+#: ``[scenario]`` keys of the seed-002 sequence (the others belong to the sledge).
+_SEQUENCE_KEYS = ("duration", "v0", "first_turn")
+
+#: ``[dynamics]`` keys that the skier's solver takes (``kernel`` is the sledge's choice).
+_SKIER_SOLVER_KEYS = ("timestep", "integrator", "segments", "segment_layout",
+                      "joint_damping_ratio", "settle_time", "settle_damping",
+                      "settle_joint_damping_factor", "record_interval", "check_interval",
+                      "max_speed")
+
+
+def model_of(cfg: Mapping) -> str:
+    """``"sledge"`` or ``"skier"``: the ``[scenario] model`` of a resolved config."""
+    return (cfg.get("scenario") or {}).get("model", "sledge")
+
+
+def ski_of(cfg: Mapping):
+    """The :class:`skisim.specs.Ski` of a turn config, the deprecated ``[scenario]
+    stiffness_scale`` (EI only) folded into the ski's EI factor.
+
+    Parameters
+    ----------
+    cfg : dict
+        A resolved ``turn`` (or ``model``) config.
+    """
+    legacy = (cfg.get("scenario") or {}).get("stiffness_scale")
+    if legacy is None:
+        return build_ski(cfg)
+    warnings.warn("[scenario] stiffness_scale is deprecated: scale the ski with [ski] EI_scale "
+                  "(EI only, what scenario.stiffness_scale did), GJ_scale or stiffness_scale",
+                  DeprecationWarning, stacklevel=3)
+    ski_section = dict(cfg["ski"])
+    ski_section["EI_scale"] = ski_section.get("EI_scale", 1.0) * legacy
+    return build_ski({"ski": ski_section})
+
+
+def _ei_factor(cfg: Mapping) -> float:
+    """The total factor on the ski's EI of a turn config (the ski's and the legacy one). [-]"""
+    ei, _gj = stiffness_factors(cfg.get("ski") or {})
+    legacy = (cfg.get("scenario") or {}).get("stiffness_scale")
+    return ei * (1.0 if legacy is None else legacy)
+
+
+def sledge_specs(cfg: Mapping) -> dict:
+    """The frozen specs of a resolved sledge ``turn`` config.
+
+    Returns
+    -------
+    dict
+        ``scenario``, ``ski``, ``snow``, ``slope``, ``sledge``, ``solver``, ``contact`` (the
+        arguments of :func:`skisim.dynamics.simulate_turn`).
+    """
+    sledge_kw = given(cfg.get("sledge"))
+    if "inertia" in sledge_kw:
+        sledge_kw["inertia"] = tuple(sledge_kw["inertia"])
+    scenario_kw = {k: v for k, v in given(cfg.get("scenario")).items() if k != "stiffness_scale"}
+    return {
+        "scenario": TurnScenario(**scenario_kw),
+        "ski": ski_of(cfg),
+        "snow": build_snow(cfg),
+        "slope": Slope(**given(cfg.get("slope"))),
+        "sledge": Sledge(**sledge_kw),
+        "solver": DynamicsSolver(**given(cfg.get("dynamics"))),
+        "contact": ContactSettings(**given(cfg.get("contact"))),
+    }
+
+
+def skier_specs(cfg: Mapping) -> dict:
+    """The frozen specs of a resolved skier ``turn`` config (SI units).
+
+    Returns
+    -------
+    dict
+        ``ski``, ``snow``, ``slope``, ``skier``, ``program``, ``scenario``, ``solver`` (the
+        ``[dynamics]`` keys over :func:`skisim.specs.skier.default_skier_solver`) and
+        ``contact``: the keyword arguments of :func:`skisim.dynamics.skier.simulate_sequence`.
+    """
+    scenario_cfg = given(cfg.get("scenario"))
+    solver_kw = {k: v for k, v in given(cfg.get("dynamics")).items() if k in _SKIER_SOLVER_KEYS}
+    return {
+        "ski": ski_of(cfg),
+        "snow": build_snow(cfg),
+        "slope": Slope(**given(cfg.get("slope"))),
+        "skier": Skier(**given(cfg.get("skier"))),
+        "program": EdgeProgram(**given(cfg.get("program"))),
+        "scenario": SequenceScenario(**{k: v for k, v in scenario_cfg.items()
+                                        if k in _SEQUENCE_KEYS}),
+        "solver": default_skier_solver(**solver_kw),
+        "contact": ContactSettings(**given(cfg.get("contact"))),
+    }
+
+
+def _timed(summary: dict, ds, clock: CaseClock) -> dict:
+    """The summary with the case's wall times: ``wall_time_s`` replaced by the whole case and
+    ``build_s``, ``settle_s``, ``run_s`` added (see the module docstring)."""
+    summary["wall_time_s"] = clock.elapsed()
+    summary["build_s"] = clock.phases["build"]
+    summary["settle_s"] = float(ds.attrs["settle_wall_time_s"])
+    summary["run_s"] = float(ds.attrs["run_wall_time_s"])
+    ds.attrs["case_wall_time_s"] = summary["wall_time_s"]
+    return summary
+
+
+def run_turn(cfg: Mapping, *, progress=None, dataset: bool = True):
+    """Simulate the turn of a resolved config.
+
+    Parameters
+    ----------
+    cfg : dict
+        A resolved ``turn`` config (:func:`skisim.io.config.load_config`).
+    progress : None, True or callable(done_s, total_s)
+        Called after each recorded chunk with the simulated time done and the total [s];
+        True draws the dynamics' own progress bar.
+    dataset : bool
+        Accepted like every case; the dynamics always build their Dataset.
+
+    Returns
+    -------
+    summary : dict
+        :func:`skisim.analysis.turn_summary` (sledge) or
+        :func:`skisim.analysis.sequence.sequence_summary` (skier), with the case's wall times.
+    dataset : xarray.Dataset
+    """
+    clock = CaseClock()
+    if model_of(cfg) == "skier":
+        from skisim.analysis.sequence import sequence_summary
+        from skisim.dynamics.skier import simulate_sequence
+
+        specs = skier_specs(cfg)
+        clock.mark("build")
+        ds = simulate_sequence(progress=progress, **specs)
+        summary = sequence_summary(ds)
+    else:
+        from skisim.analysis import turn_summary
+        from skisim.dynamics.simulate import simulate_turn
+
+        s = sledge_specs(cfg)
+        clock.mark("build")
+        ds = simulate_turn(s["scenario"], s["ski"], s["snow"], s["slope"], s["sledge"],
+                           s["solver"], s["contact"], progress=progress)
+        ds.attrs["stiffness_scale"] = _ei_factor(cfg)
+        summary = turn_summary(ds)
+    return _timed(summary, ds, clock), ds
