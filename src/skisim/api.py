@@ -8,10 +8,10 @@
 ``(summary, dataset)``, a dict of plain scalars (JSON-ready) and the full
 :class:`xarray.Dataset`. The cases live in :mod:`skisim.cases` (one module per command); they are
 looked up in a registry: ``register_command(name, target)`` with a callable
-``f(cfg, *, progress=None, dataset=True) -> (dict, Dataset)`` (``f(cfg)`` is enough for a case
-that takes no options) or a lazy ``"module:function"`` string, resolved at the first call so
-that study worker processes need no set-up. Built in: "pressure" (statics, seed 000) and "turn"
-(the seed-001 sledge or the seed-002 skier).
+``f(cfg, *, progress=None, dataset=True) -> (dict, Dataset)`` (``f(cfg)`` is enough: a case
+gets only the options its signature takes) or a lazy ``"module:function"`` string, resolved at
+the first call so that study worker processes need no set-up. Built in: "pressure" (statics,
+seed 000) and "turn" (the seed-001 sledge or the seed-002 skier).
 
 ``build_ski(cfg)``, ``build_snow(cfg)``, ``build_load(cfg)`` and ``build_solver(cfg)`` turn the
 sections of a resolved config into the frozen specs of :mod:`skisim.specs`
@@ -21,6 +21,7 @@ sections of a resolved config into the frozen specs of :mod:`skisim.specs`
 from __future__ import annotations
 
 import importlib
+import inspect
 import json
 from collections.abc import Callable
 
@@ -73,6 +74,16 @@ def _command(name: str) -> Callable:
     return target
 
 
+def _takes(func: Callable, option: str) -> bool:
+    """Whether a case function takes the keyword ``option`` (a registered ``f(cfg)`` takes
+    none: it gets no options)."""
+    try:
+        parameters = inspect.signature(func).parameters
+    except (TypeError, ValueError):
+        return False
+    return option in parameters or any(p.kind is p.VAR_KEYWORD for p in parameters.values())
+
+
 def resolve(cfg, command: str | None = None) -> dict:
     """The resolved config (:func:`skisim.io.config.load_config`) of a path or dict.
 
@@ -115,11 +126,9 @@ def run(command: str, cfg, progress: Callable[[float, float], None] | None = Non
     """
     func = _command(command)
     resolved = resolve(cfg, command)
-    options = {}
-    if progress is not None:
-        options["progress"] = progress
-    if not dataset:
-        options["dataset"] = False
+    wanted = {"progress": progress, "dataset": dataset}
+    defaults = {"progress": None, "dataset": True}
+    options = {k: v for k, v in wanted.items() if v is not defaults[k] and _takes(func, k)}
     summary, ds = func(resolved, **options)
     if ds is not None:
         ds.attrs["config"] = json.dumps(resolved, sort_keys=True)
