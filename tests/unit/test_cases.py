@@ -213,3 +213,50 @@ def test_lazy_registry_entry_is_imported_at_the_first_call(monkeypatch):
     from skisim.cases.pressure import run_pressure
 
     assert api.COMMANDS["pressure"] is run_pressure
+
+
+def _same_ski(a, b):
+    import dataclasses
+
+    import numpy as np
+
+    for field in dataclasses.fields(a):
+        x, y = getattr(a, field.name), getattr(b, field.name)
+        if field.name == "extras":
+            assert x.keys() == y.keys()
+            for key in x:
+                if isinstance(x[key], np.ndarray):
+                    assert np.array_equal(x[key], y[key]) and x[key].dtype == y[key].dtype, key
+                else:
+                    assert x[key] == y[key], key
+        elif isinstance(x, np.ndarray):
+            assert np.array_equal(x, y) and x.dtype == y.dtype, field.name
+        else:
+            assert x == y, field.name
+
+
+def test_built_skis_are_cached_on_disk_exactly(tmp_path, monkeypatch):
+    from skisim.cases import common
+
+    monkeypatch.setenv("SKISIM_CACHE_DIR", str(tmp_path))
+    section = {"preset": "carver170"}
+    built = common._built_ski(section)
+    (stored,) = (tmp_path / "skis").glob("ski-*.npz")
+    loaded = common._built_ski(section)
+    assert loaded is not built
+    _same_ski(loaded, built)
+    # a changed source (or version) is another key; an unreadable file is rebuilt
+    monkeypatch.setattr(common, "_source_digest", lambda: "another source")
+    assert common._cached_ski_path(json_of(section)) != stored
+    monkeypatch.undo()
+    monkeypatch.setenv("SKISIM_CACHE_DIR", str(tmp_path))
+    stored.write_bytes(b"not a cache file")
+    _same_ski(common._built_ski(section), built)
+    monkeypatch.setenv("SKISIM_CACHE_DIR", "")
+    assert common.ski_cache_dir() is None
+
+
+def json_of(section):
+    import json
+
+    return json.dumps(section, sort_keys=True)

@@ -10,12 +10,16 @@ keys before they become a spec's keyword arguments, so the spec's own defaults a
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
+import os
 import time
 from collections.abc import Mapping
 from functools import lru_cache
+from pathlib import Path
 
-__all__ = ["build_load", "build_ski", "build_snow", "build_solver", "given", "CaseClock"]
+__all__ = ["build_load", "build_ski", "build_snow", "build_solver", "given", "CaseClock",
+           "ski_cache_dir"]
 
 #: Keys of ``[ski]`` that scale the stiffness tables instead of describing the ski.
 SKI_SCALE_KEYS = ("stiffness_scale", "EI_scale", "GJ_scale")
@@ -47,26 +51,123 @@ def stiffness_factors(section: Mapping) -> tuple[float, float]:
     return both * section.get("EI_scale", 1.0), both * section.get("GJ_scale", 1.0)
 
 
+#: Ski fields stored in the disk cache (arrays, then scalars and strings; ``extras`` apart).
+_SKI_ARRAYS = ("xi", "width", "EI", "GJ", "mass_per_length", "thickness", "camber",
+               "centroid_height")
+_SKI_SCALARS = ("tail_contact_xi", "shovel_contact_xi", "name", "provenance")
+
+#: The packages whose code and data make a built ski: any change to them is a new cache key.
+_SKI_SOURCES = ("construction", "data", "specs")
+
+
+def ski_cache_dir() -> Path | None:
+    """Where built skis are cached between processes: ``$SKISIM_CACHE_DIR`` (empty: no disk
+    cache), else ``$XDG_CACHE_HOME/skisim`` or ``~/.cache/skisim``; None when disabled."""
+    given_dir = os.environ.get("SKISIM_CACHE_DIR")
+    if given_dir is not None:
+        return Path(given_dir) / "skis" if given_dir else None
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "skisim" / "skis"
+
+
+@lru_cache(maxsize=1)
+def _source_digest() -> str:
+    """SHA-256 over the skisim version and the code and data files that build a ski."""
+    from skisim import __version__
+
+    digest = hashlib.sha256(__version__.encode())
+    root = Path(__file__).resolve().parents[1]
+    for package in _SKI_SOURCES:
+        for path in sorted((root / package).rglob("*")):
+            if path.suffix in (".py", ".toml") and path.is_file():
+                digest.update(str(path.relative_to(root)).encode())
+                digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def _cached_ski_path(section_json: str) -> Path | None:
+    folder = ski_cache_dir()
+    if folder is None:
+        return None
+    key = hashlib.sha256((_source_digest() + section_json).encode()).hexdigest()[:32]
+    return folder / f"ski-{key}.npz"
+
+
+def _load_cached_ski(path: Path):
+    """The Ski stored at ``path`` (None if absent or unreadable: it is then rebuilt)."""
+    import numpy as np
+
+    from skisim.specs import Ski
+
+    try:
+        with np.load(path, allow_pickle=False) as stored:
+            meta = json.loads(str(stored["meta"]))
+            extras = {k: stored[f"extra_{k}"] for k in meta["array_extras"]}
+            for array in extras.values():
+                array.setflags(write=False)
+            extras.update(meta["other_extras"])
+            return Ski(**{k: stored[k] for k in _SKI_ARRAYS}, **meta["scalars"], extras=extras)
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def _store_cached_ski(path: Path, ski) -> None:
+    """Write ``ski`` atomically (a failed write only costs the next process a rebuild)."""
+    import numpy as np
+
+    arrays = {k: v for k, v in ski.extras.items() if isinstance(v, np.ndarray)}
+    others = {k: v for k, v in ski.extras.items() if k not in arrays}
+    try:
+        meta = json.dumps({"scalars": {k: getattr(ski, k) for k in _SKI_SCALARS},
+                           "array_extras": sorted(arrays), "other_extras": others})
+    except TypeError:
+        return                                  # extras that JSON cannot hold: not cached
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        partial = path.with_suffix(f".{os.getpid()}.partial")
+        with open(partial, "wb") as handle:
+            np.savez(handle, meta=np.array(meta), **{k: getattr(ski, k) for k in _SKI_ARRAYS},
+                     **{f"extra_{k}": v for k, v in arrays.items()})
+        os.replace(partial, path)
+    except OSError:
+        return
+
+
+def _built_ski(section: dict):
+    """The unscaled Ski of a ``[ski]`` section given by a preset or a construction (built from
+    its layup: the expensive part, cached on disk, see :func:`ski_cache_dir`)."""
+    section_json = json.dumps(section, sort_keys=True)
+    path = _cached_ski_path(section_json)
+    if path is not None and path.is_file():
+        ski = _load_cached_ski(path)
+        if ski is not None:
+            return ski
+    if "preset" in section:
+        from skisim.data import ski_preset
+
+        ski = ski_preset(section["preset"])
+    else:
+        from skisim.construction import build_ski as build_from_construction
+        from skisim.construction import construction_from_dict
+
+        ski = build_from_construction(construction_from_dict(section))
+    if path is not None:
+        _store_cached_ski(path, ski)
+    return ski
+
+
 @lru_cache(maxsize=64)
 def _ski_from_json(section_json: str):
     """Build (and cache) the Ski of a resolved [ski] section, given as sorted JSON."""
     section = json.loads(section_json)
     scale_ei, scale_gj = stiffness_factors(section)
-    if "preset" in section:
-        from skisim.data import ski_preset
-
-        ski = ski_preset(section["preset"])
-    elif "table" in section:
+    if "table" in section:
         from skisim.specs import Ski
 
         ski = Ski(name=section.get("name", "table"), provenance="tables from the config",
                   **section["table"])
     else:
-        from skisim.construction import build_ski as build_from_construction
-        from skisim.construction import construction_from_dict
-
-        construction = {k: v for k, v in section.items() if k not in SKI_SCALE_KEYS}
-        ski = build_from_construction(construction_from_dict(construction))
+        ski = _built_ski({k: v for k, v in section.items() if k not in SKI_SCALE_KEYS})
     if "name" in section and ski.name != section["name"]:
         ski = ski.replace(name=section["name"])
     if (scale_ei, scale_gj) != (1.0, 1.0):
