@@ -21,7 +21,6 @@ sections of a resolved config into the frozen specs of :mod:`skisim.specs`
 from __future__ import annotations
 
 import importlib
-import inspect
 import json
 from collections.abc import Callable
 
@@ -76,12 +75,23 @@ def _command(name: str) -> Callable:
 
 def _takes(func: Callable, option: str) -> bool:
     """Whether a case function takes the keyword ``option`` (a registered ``f(cfg)`` takes
-    none: it gets no options)."""
+    none: it gets no options). Plain functions are read from their code object (``inspect``
+    costs start-up time); other callables through :func:`inspect.signature`."""
+    code = getattr(func, "__code__", None)
+    if code is not None:
+        names = code.co_varnames[:code.co_argcount + code.co_kwonlyargcount]
+        return option in names or bool(code.co_flags & _VARKEYWORDS)
+    import inspect
+
     try:
         parameters = inspect.signature(func).parameters
     except (TypeError, ValueError):
         return False
     return option in parameters or any(p.kind is p.VAR_KEYWORD for p in parameters.values())
+
+
+#: The code flag of a function with ``**kwargs`` (``inspect.CO_VARKEYWORDS``).
+_VARKEYWORDS = 0x08
 
 
 def resolve(cfg, command: str | None = None) -> dict:

@@ -90,6 +90,12 @@ def test_demo_in_process_writes_everything(cli, tmp_path):
     turn = json.loads((out_dir / "turn" / "summary.json").read_text())
     assert turn["status"] in ("completed", "stopped")
     assert turn["turn_radius_m"] > turn["howe_radius_penetration_m"]  # it skids (seed 001)
+    # start-up, settling and the run apart; the total is what the user waited for
+    for label in ("start-up", "model build and settling", "  run ", "wall time of the case",
+                  "run: wall s per simulated s"):
+        assert label in out, label
+    assert turn["startup_s"] >= 0
+    assert turn["wall_time_s"] >= turn["build_s"] + turn["settle_s"] + turn["run_s"]
 
 
 def test_demo_json_is_one_object(cli, tmp_path):

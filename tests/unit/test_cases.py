@@ -203,8 +203,17 @@ def test_registered_case_gets_the_resolved_config_and_no_options_it_was_not_give
         return {"ok": True}, None
 
     monkeypatch.setitem(api.COMMANDS, "pressure", case)
-    summary, ds = api.run("pressure", EXAMPLES / "seed000_pressure.toml")
+    summary, ds = api.run("pressure", EXAMPLES / "seed000_pressure.toml", dataset=False,
+                          progress=print)
     assert summary == {"ok": True} and ds is None and seen == [2000.0]
+
+    def open_case(cfg, **options):      # takes any option: gets those that were given
+        return options, None
+
+    monkeypatch.setitem(api.COMMANDS, "pressure", open_case)
+    assert api.run("pressure", EXAMPLES / "seed000_pressure.toml")[0] == {}
+    assert api.run("pressure", EXAMPLES / "seed000_pressure.toml", print, dataset=False)[0] \
+        == {"progress": print, "dataset": False}
 
 
 def test_lazy_registry_entry_is_imported_at_the_first_call(monkeypatch):

@@ -41,10 +41,13 @@ def solution(cfg: Mapping):
     cfg : dict
         A resolved ``pressure`` config (:func:`skisim.io.config.load_config`).
     """
-    from skisim.statics import solve_pressure
+    from skisim import statics
 
     specs = build_ski(cfg), build_snow(cfg), build_load(cfg), build_solver(cfg)
-    return _DatasetSolution(solve_pressure(*specs))
+    # The one line to change when statics.solve(...) -> PressureSolution (with .summary() and
+    # .to_dataset(), no xarray until then) exists: ``return statics.solve(*specs)``; the
+    # summary-only path (``dataset=False``) then never imports xarray.
+    return _DatasetSolution(statics.solve_pressure(*specs))
 
 
 def run_pressure(cfg: Mapping, *, progress=None, dataset: bool = True):

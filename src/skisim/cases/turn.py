@@ -12,10 +12,11 @@ Stiffness scaling has one meaning: ``[ski] stiffness_scale`` (EI and GJ), ``EI_s
 the ski's EI factor here, with a :class:`DeprecationWarning`. The sledge's Dataset records the
 ski's total EI factor in ``attrs["stiffness_scale"]``.
 
-Times in the summary (wall clock of this process) [s]: ``wall_time_s`` is the whole case (spec
-building, model build, settling, run, results); ``build_s`` the specs and the ski,
-``settle_s`` the model build and the settling at rest, ``run_s`` the simulated run;
-``wall_per_simulated`` is the run phase's wall time per simulated second.
+Times in the summary (wall clock of this process) [s]: ``wall_time_s`` is the whole case (what
+the caller waited for); of it, ``build_s`` loads the model code and builds the specs and the
+ski, ``settle_s`` builds the MuJoCo model and settles it at rest, ``run_s`` is the simulated
+run; the rest assembles the Dataset and the summary. ``wall_per_simulated`` is the run phase's
+wall time per simulated second.
 """
 
 from __future__ import annotations

@@ -24,12 +24,22 @@ _ROWS = (
 #: The wall times of a turn (both models): the phases, then the total the user waited for.
 _TIME_ROWS = (
     ("startup_s", "start-up (process start to the case)", 1.0, "s"),
-    ("build_s", "specs and ski", 1.0, "s"),
+    ("build_s", "model code, specs and ski", 1.0, "s"),
     ("settle_s", "model build and settling", 1.0, "s"),
     ("run_s", "run", 1.0, "s"),
+    ("results_s", "results (Dataset, summary)", 1.0, "s"),
     ("wall_time_s", "wall time of the case", 1.0, "s"),
     ("wall_per_simulated", "run: wall s per simulated s", 1.0, ""),
 )
+
+
+def _time_rows(summary: dict) -> list[tuple[str, str]]:
+    """The wall-time rows; the results phase is what the case's total leaves to the others."""
+    phases = ("build_s", "settle_s", "run_s")
+    shown = dict(summary)
+    if "wall_time_s" in summary and all(k in summary for k in phases):
+        shown["results_s"] = summary["wall_time_s"] - sum(summary[k] for k in phases)
+    return _common.summary_rows(shown, _TIME_ROWS)
 
 
 def register(subparsers):
@@ -47,7 +57,7 @@ def register(subparsers):
 
 def turn_rows(summary: dict) -> list[tuple[str, str]]:
     """Table rows of a sledge turn's summary (results, then the wall times)."""
-    return _common.summary_rows(summary, _ROWS + _TIME_ROWS)
+    return _common.summary_rows(summary, _ROWS) + _time_rows(summary)
 
 
 class ProgressBar:
@@ -131,7 +141,7 @@ def sequence_rows(summary: dict) -> list[tuple[str, str]]:
         rows.append((f"turn {i}: mean radius / max deviation",
                      f"{_common.format_value(turn['mean_radius_m'])} m / "
                      f"{_common.format_value(turn['max_deviation_m'] * 100)} cm"))
-    return rows + _common.summary_rows(summary, _TIME_ROWS)
+    return rows + _time_rows(summary)
 
 
 def write_sequence_results(summary: dict, ds, ski, out) -> list:

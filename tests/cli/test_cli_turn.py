@@ -1,0 +1,21 @@
+"""``skisim turn --json``: the summary of the case layer, with the case's wall times."""
+
+import json
+
+import pytest
+from cli.clihelpers import EXAMPLES
+from unit.test_cases import SLEDGE, assert_same
+
+
+def test_turn_json_is_the_case_summary_with_start_up_and_phases(cli):
+    status, out, err = cli("turn", EXAMPLES / "seed001_sledge.toml", "--json",
+                           "--set", "scenario.duration=0.3")
+    assert status == 0, err
+    summary = json.loads(out)
+    times = {"wall_time_s", "wall_per_simulated", "build_s", "settle_s", "run_s", "startup_s"}
+    assert set(summary) == set(SLEDGE) | times
+    assert_same({k: v for k, v in summary.items() if k not in times}, SLEDGE)
+    assert summary["startup_s"] >= 0
+    assert summary["wall_time_s"] >= summary["build_s"] + summary["settle_s"] + summary["run_s"]
+    assert summary["wall_per_simulated"] == pytest.approx(
+        summary["run_s"] / summary["simulated_s"], rel=1e-12)
