@@ -168,7 +168,7 @@ def test_sledge_case_gives_the_summary_of_before_and_reports_progress():
     done = [d for d, _ in calls]
     assert len(done) >= 2 and all(b > a for a, b in zip(done, done[1:], strict=False))
     assert {t for _, t in calls} == {0.3} and done[-1] == pytest.approx(0.3, abs=0.011)
-    assert ds.attrs["stiffness_scale"] == 1.0 and ds.attrs["case_wall_time_s"] == \
+    assert ds.attrs["stiffness_scale"] == 1.0 and ds.attrs["wall_time_s"] == \
         summary["wall_time_s"]
 
 

@@ -62,7 +62,7 @@ def ski_of(cfg: Mapping):
     warnings.warn("[scenario] stiffness_scale is deprecated: scale the ski with [ski] EI_scale "
                   "(EI only, what scenario.stiffness_scale did), GJ_scale or stiffness_scale",
                   DeprecationWarning, stacklevel=3)
-    ski_section = dict(cfg["ski"])
+    ski_section = dict(cfg.get("ski") or {})
     ski_section["EI_scale"] = ski_section.get("EI_scale", 1.0) * legacy
     return build_ski({"ski": ski_section})
 
@@ -130,7 +130,7 @@ def _timed(summary: dict, ds, clock: CaseClock) -> dict:
     summary["build_s"] = clock.phases["build"]
     summary["settle_s"] = float(ds.attrs["settle_wall_time_s"])
     summary["run_s"] = float(ds.attrs["run_wall_time_s"])
-    ds.attrs["case_wall_time_s"] = summary["wall_time_s"]
+    ds.attrs["wall_time_s"] = summary["wall_time_s"]      # the case's, as in the summary
     return summary
 
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from typing import Literal
 
+from skisim.specs import DEFAULT_SLOPE_INCLINATION
+
 from .config import ConfigSection, FieldProblem, Quantity, register_section
 
 __all__ = ["SlopeSection", "SledgeSection", "ScenarioSection", "ContactSection",
@@ -23,7 +25,7 @@ class SlopeSection(ConfigSection):
     """``[slope]``: a plane slope. Default 15 deg (seed 002's slope; seed 001 gives none)."""
 
     inclination: Quantity("angle", lower=0.0, upper=math.pi / 2, upper_open=True,
-                          hint="the slope's angle to the horizontal") = math.radians(15.0)
+                          hint="the slope's angle to the horizontal") = DEFAULT_SLOPE_INCLINATION
 
     def resolve(self) -> dict:
         return self.model_dump()
