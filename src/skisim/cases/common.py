@@ -9,14 +9,18 @@ keys before they become a spec's keyword arguments, so the spec's own defaults a
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
 import json
 import os
 import time
 from collections.abc import Mapping
 from functools import lru_cache
-from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+# dataclasses, hashlib and pathlib are imported where they are used: importing skisim.api (this
+# module) stays cheap for commands that never build a ski.
 
 __all__ = ["build_load", "build_ski", "build_snow", "build_solver", "given", "CaseClock",
            "ski_cache_dir"]
@@ -63,6 +67,8 @@ _SKI_SOURCES = ("construction", "data", "specs")
 def ski_cache_dir() -> Path | None:
     """Where built skis are cached between processes: ``$SKISIM_CACHE_DIR`` (empty: no disk
     cache), else ``$XDG_CACHE_HOME/skisim`` or ``~/.cache/skisim``; None when disabled."""
+    from pathlib import Path
+
     given_dir = os.environ.get("SKISIM_CACHE_DIR")
     if given_dir is not None:
         return Path(given_dir) / "skis" if given_dir else None
@@ -73,6 +79,9 @@ def ski_cache_dir() -> Path | None:
 @lru_cache(maxsize=1)
 def _source_digest() -> str:
     """SHA-256 over the skisim version and the code and data files that build a ski."""
+    import hashlib
+    from pathlib import Path
+
     from skisim import __version__
 
     digest = hashlib.sha256(__version__.encode())
@@ -86,6 +95,8 @@ def _source_digest() -> str:
 
 
 def _cached_ski_path(section_json: str) -> Path | None:
+    import hashlib
+
     folder = ski_cache_dir()
     if folder is None:
         return None
@@ -195,6 +206,8 @@ def build_snow(cfg: Mapping):
     cfg : dict
         A resolved config; a raw one is resolved.
     """
+    import dataclasses
+
     from skisim.specs import Snow
 
     section = dict(cfg.get("snow") or _section(cfg, "snow"))
