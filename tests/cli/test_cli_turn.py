@@ -4,7 +4,7 @@ import json
 
 import pytest
 from cli.clihelpers import EXAMPLES
-from unit.test_cases import SLEDGE, assert_same
+from unit.test_cases import SLEDGE, SLEDGE_REL, assert_same
 
 
 def test_turn_json_is_the_case_summary_with_start_up_and_phases(cli):
@@ -14,7 +14,7 @@ def test_turn_json_is_the_case_summary_with_start_up_and_phases(cli):
     summary = json.loads(out)
     times = {"wall_time_s", "wall_per_simulated", "build_s", "settle_s", "run_s", "startup_s"}
     assert set(summary) == set(SLEDGE) | times
-    assert_same({k: v for k, v in summary.items() if k not in times}, SLEDGE)
+    assert_same({k: v for k, v in summary.items() if k not in times}, SLEDGE, rel=SLEDGE_REL)
     assert summary["startup_s"] >= 0
     assert summary["wall_time_s"] >= summary["build_s"] + summary["settle_s"] + summary["run_s"]
     assert summary["wall_per_simulated"] == pytest.approx(

@@ -1,8 +1,13 @@
 """The cases (skisim.cases) give the summaries the glue gave before it moved there.
 
 The reference values were computed on main at b589cba (before the case layer) with
-``api.run`` on the same configs; the comparison is exact (tolerance 0). Wall times differ
-from run to run and are checked for consistency only.
+``api.run`` on the same configs. The pressure case compares exactly. The dynamics depend in the
+last digits on whether numba compiled its fastmath kernels in this process or loaded them from
+its cache (measured on b9583b1 in a fresh clone against a cached one: the sledge's summary up to
+7.2e-6 relative, turn_fit_max_m; the skier's up to 5.6e-15), so the sledge compares to
+:data:`SLEDGE_REL` and the skier to 1e-12 relative; the old and the new way of scaling the
+stiffness compare exactly within one process. Wall times differ from run to run and are checked
+for consistency only.
 """
 
 import math
@@ -15,6 +20,9 @@ from skisim.io.config import load_config
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 NAN = float("nan")
+
+#: Relative tolerance of the sledge's summary against the stored values (see the docstring).
+SLEDGE_REL = 2e-5
 
 #: Wall-clock keys: not results.
 TIMES = {"solve_time_s", "wall_time_s", "wall_per_simulated", "build_s", "settle_s", "run_s",
@@ -119,18 +127,21 @@ SKIER = {'turns': [{'index': 1,
     'max_tracking_error_deg': 7.03986831313134e-05}
 
 
-def assert_same(actual, expected, where="summary"):
-    """Exactly equal (NaN equals NaN), recursing into lists and dicts."""
+def assert_same(actual, expected, where="summary", rel=0.0):
+    """Equal (NaN equals NaN; floats within ``rel`` relative, 0: exactly), recursing into lists
+    and dicts."""
     if isinstance(expected, dict):
         assert set(actual) >= set(expected), (where, set(expected) - set(actual))
         for key, value in expected.items():
-            assert_same(actual[key], value, f"{where}.{key}")
+            assert_same(actual[key], value, f"{where}.{key}", rel)
     elif isinstance(expected, list | tuple):
         assert len(actual) == len(expected), where
         for i, (a, e) in enumerate(zip(actual, expected, strict=True)):
-            assert_same(a, e, f"{where}[{i}]")
+            assert_same(a, e, f"{where}[{i}]", rel)
     elif isinstance(expected, float) and math.isnan(expected):
         assert isinstance(actual, float) and math.isnan(actual), (where, actual)
+    elif isinstance(expected, float) and rel > 0:
+        assert actual == pytest.approx(expected, rel=rel, abs=0.0), (where, actual, expected)
     else:
         assert actual == expected, (where, actual, expected)
 
@@ -162,7 +173,7 @@ def test_sledge_case_gives_the_summary_of_before_and_reports_progress():
     cfg = load_config(EXAMPLES / "seed001_sledge.toml", ["scenario.duration=0.3"],
                       command="turn")
     summary, ds = api.run("turn", cfg, progress=lambda done, total: calls.append((done, total)))
-    assert_same({k: v for k, v in summary.items() if k not in TIMES}, SLEDGE)
+    assert_same({k: v for k, v in summary.items() if k not in TIMES}, SLEDGE, rel=SLEDGE_REL)
     assert set(summary) == set(SLEDGE) | TIMES - {"solve_time_s", "startup_s"}
     assert_timed(summary)
     done = [d for d, _ in calls]
@@ -176,15 +187,24 @@ def test_soft_ski_by_ski_EI_scale_gives_the_summary_of_the_old_scenario_factor()
     cfg = load_config(EXAMPLES / "seed001_sledge.toml",
                       ["scenario.duration=0.3", "ski.EI_scale=0.5"], command="turn")
     summary, ds = api.run("turn", cfg)
-    assert_same({k: v for k, v in summary.items() if k not in TIMES}, SLEDGE_SOFT)
+    results = {k: v for k, v in summary.items() if k not in TIMES}
+    assert_same(results, SLEDGE_SOFT, rel=SLEDGE_REL)
     assert ds.attrs["stiffness_scale"] == 0.5      # the ski's EI factor, for the figures
+    # the deprecated [scenario] factor is the same run, exactly (same kernels, same process)
+    legacy = load_config(EXAMPLES / "seed001_sledge.toml",
+                         ["scenario.duration=0.3", "scenario.stiffness_scale=0.5"],
+                         command="turn")
+    with pytest.warns(DeprecationWarning):
+        old, old_ds = api.run("turn", legacy)
+    assert_same({k: v for k, v in old.items() if k not in TIMES}, results)
+    assert old_ds.attrs["stiffness_scale"] == 0.5
 
 
 def test_skier_case_gives_the_summary_of_before():
     cfg = load_config(EXAMPLES / "seed002_sequence.toml", ["scenario.duration=0.4"],
                       command="turn")
     summary, _ds = api.run("turn", cfg)
-    assert_same({k: v for k, v in summary.items() if k not in TIMES}, SKIER)
+    assert_same({k: v for k, v in summary.items() if k not in TIMES}, SKIER, rel=1e-12)
     assert_timed(summary)
 
 
