@@ -41,10 +41,10 @@ def mjcf_counts(xml: str) -> dict:
 
 def run(args) -> int:
     import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
-    from skisim.dynamics.run import sledge_mjcf
+    from skisim import api
 
     cfg = _common.config_from_args(args, command="model")
-    xml = sledge_mjcf(cfg)
+    xml = api.mjcf(cfg)
     summary = {**mjcf_counts(xml), "bytes": len(xml)}
     if args.mjcf:
         path = Path(args.mjcf)
