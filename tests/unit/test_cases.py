@@ -24,6 +24,13 @@ NAN = float("nan")
 #: Relative tolerance of the sledge's summary against the stored values (see the docstring).
 SLEDGE_REL = 2e-5
 
+#: Relative tolerance of the pressure summary against the stored values: the statics rework
+#: (scatter-map assembly, certified solutions) reproduces b589cba's results to about 3e-9.
+PRESSURE_REL = 1e-8
+
+#: Summary keys of the statics that are diagnostics of the new solver, not results of b589cba.
+PRESSURE_NEW = {"solve_time_s", "certified", "equilibrium_error", "scaled_residual"}
+
 #: Wall-clock keys: not results.
 TIMES = {"solve_time_s", "wall_time_s", "wall_per_simulated", "build_s", "settle_s", "run_s",
          "startup_s"}
@@ -157,15 +164,18 @@ def assert_timed(summary):
 
 def test_pressure_case_gives_the_summary_of_before():
     summary, ds = api.run("pressure", EXAMPLES / "seed000_pressure.toml")
-    assert_same(summary, PRESSURE)
-    assert set(summary) == set(PRESSURE) | {"solve_time_s"}
+    assert_same({k: v for k, v in summary.items() if k not in PRESSURE_NEW},
+                {k: v for k, v in PRESSURE.items() if k not in PRESSURE_NEW}, rel=PRESSURE_REL)
+    assert set(summary) == set(PRESSURE) | PRESSURE_NEW
+    assert summary["certified"] is True
     assert ds.attrs["command"] == "pressure" and "config" in ds.attrs
 
 
 def test_pressure_case_skips_the_dataset_on_request():
     summary, ds = api.run("pressure", EXAMPLES / "seed000_pressure.toml", dataset=False)
     assert ds is None
-    assert_same(summary, PRESSURE)
+    assert_same({k: v for k, v in summary.items() if k not in PRESSURE_NEW},
+                {k: v for k, v in PRESSURE.items() if k not in PRESSURE_NEW}, rel=PRESSURE_REL)
 
 
 def test_sledge_case_gives_the_summary_of_before_and_reports_progress():
