@@ -13,14 +13,15 @@ from skisim.specs.skier import EdgeProgram
 def test_turn_angles_grow_by_ten_percent_and_take_sides():
     p = EdgeProgram()
     left, right = prog.turn_edge_angles(0, +1, p.outer, p.inner, p.growth)
-    # left turn: right ski outer at 40 deg, left ski inner at 32 deg, both left edges down (+)
-    assert math.degrees(left) == pytest.approx(32.0)
-    assert math.degrees(right) == pytest.approx(40.0)
+    # left turn: right ski outer at 40 deg, left ski inner at 32 deg, both left edges down,
+    # which the toolkit's sign (+ = right edge down) makes negative
+    assert math.degrees(left) == pytest.approx(-32.0)
+    assert math.degrees(right) == pytest.approx(-40.0)
     left, right = prog.turn_edge_angles(1, -1, p.outer, p.inner, p.growth)
-    assert math.degrees(left) == pytest.approx(-44.0)
-    assert math.degrees(right) == pytest.approx(-35.2)
+    assert math.degrees(left) == pytest.approx(44.0)
+    assert math.degrees(right) == pytest.approx(35.2)
     left, right = prog.turn_edge_angles(9, +1, p.outer, p.inner, p.growth, p.max_edge_angle)
-    assert math.degrees(right) == pytest.approx(60.0)            # capped
+    assert math.degrees(right) == pytest.approx(-60.0)           # capped
 
 
 def test_cosine_blend_is_smooth():
@@ -50,11 +51,12 @@ def test_edge_change_starts_at_change_beta_and_takes_change_duration():
     assert out["turn"][start] == 1 and out["direction"][start] == -1
     end = start + int(np.argmax(out["phase"][start:] < 0.5))
     assert (end - start) * 1e-3 == pytest.approx(0.5, abs=2e-3)
-    # from (+32, +40) to the next turn's (-44, -35.2) through zero, monotone
-    assert math.degrees(out["left"][start - 1]) == pytest.approx(32.0)
-    assert math.degrees(out["left"][end]) == pytest.approx(-44.0)
-    assert math.degrees(out["right"][end]) == pytest.approx(-35.2)
-    assert np.all(np.diff(out["left"][start:end]) <= 1e-12)
+    # from the left turn's (-32, -40) to the next (right) turn's (+44, +35.2) through zero,
+    # monotone
+    assert math.degrees(out["left"][start - 1]) == pytest.approx(-32.0)
+    assert math.degrees(out["left"][end]) == pytest.approx(44.0)
+    assert math.degrees(out["right"][end]) == pytest.approx(35.2)
+    assert np.all(np.diff(out["left"][start:end]) >= -1e-12)
     # after the switch beta is measured in the new direction: 180 deg - the old beta
     assert math.degrees(out["beta"][start]) == pytest.approx(180 - 130, abs=0.2)
 
@@ -83,13 +85,16 @@ def test_driving_targets_put_both_skis_on_the_snow():
     out = np.zeros(5)
     h, w = 0.9, 0.22
     for leg_extension in (0.0, 1.0):
-        prog.driving_targets(math.radians(32), math.radians(40), h, w, leg_extension, 2.0, out)
-        mean = math.radians(36)
-        assert out[0] == pytest.approx(-mean)
+        # a left turn: both left edges down, negative angles
+        prog.driving_targets(-math.radians(32), -math.radians(40), h, w, leg_extension, 2.0,
+                             out)
+        mean = -math.radians(36)
+        assert out[0] == pytest.approx(mean)     # the roll hinge (about +x) leans by the mean
         assert out[1] == pytest.approx(math.radians(4)) and out[2] == pytest.approx(
             -math.radians(4))
-        # heights of the two skis below the CoM, normal to the snow, are equal
-        heights = [(h + out[3 + i]) * math.cos(mean) + y * math.sin(mean)
+        # heights of the two skis below the CoM, normal to the snow, are equal (a roll by
+        # mean < 0 about +x lowers the skier's left side, y > 0)
+        heights = [(h + out[3 + i]) * math.cos(mean) - y * math.sin(mean)
                    for i, y in enumerate((w / 2, -w / 2))]
         assert heights[0] == pytest.approx(heights[1])
         if leg_extension:

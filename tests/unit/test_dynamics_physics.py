@@ -20,8 +20,9 @@ def sledge_physics():
 
 def test_accessors_speak_the_domain(sledge_physics):
     ph = sledge_physics
-    # the frame holds the skis at 35 deg; after settling the binding segments stay there
-    np.testing.assert_allclose(ph.edge_angle(), math.radians(35), atol=math.radians(0.5))
+    # the frame holds the skis at 35 deg, a left turn's uphill (left) edges down, which is
+    # negative in the toolkit's sign; after settling the binding segments stay there
+    np.testing.assert_allclose(ph.edge_angle(), -math.radians(35), atol=math.radians(0.5))
     assert ph.heading() == pytest.approx(math.radians(39), abs=math.radians(0.5))
     assert ph.penetration().shape == (2, ph.xi.size)
     assert ph.speed() == pytest.approx(0.0, abs=1e-9)       # settled and reset to rest

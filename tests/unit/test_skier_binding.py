@@ -102,16 +102,17 @@ def test_weightless_part_mass_does_not_change_the_bending(ski):
 
 def test_binding_transmits_the_edge_angle(ski):
     ph = _held_skier(ski, "free")
-    ph.apply_targets(math.radians(30.0), math.radians(36.0))
+    # a left turn's edging: both left edges down, negative in the toolkit's sign
+    ph.apply_targets(-math.radians(30.0), -math.radians(36.0))
     _settle(ph.model, ph.data, 2000)
     d = ph.data
-    mean = math.radians(33.0)
+    mean = -math.radians(33.0)
     # the driving constraints reach their joint targets (0.01 deg: solref 2 dt softness;
     # measured 0.002 deg)
-    assert abs(d.qpos[ph.carrier_qadr[5]] + mean) < math.radians(0.01)
-    np.testing.assert_allclose(d.qpos[ph.shank_qadr], [-math.radians(-3.0), -math.radians(3.0)],
+    assert abs(d.qpos[ph.carrier_qadr[5]] - mean) < math.radians(0.01)
+    np.testing.assert_allclose(d.qpos[ph.shank_qadr], [math.radians(3.0), -math.radians(3.0)],
                                atol=math.radians(0.01))
     # the skis carry the edge angles through the binding: measured 0.03 / 0.08 deg short at
     # the mounting segment (the binding weld's mass-scaled softness; 0.2-0.35 deg with 0.2 kg
     # parts): 0.1 deg
-    np.testing.assert_allclose(np.degrees(ph.edge_angle()), [30.0, 36.0], atol=0.1)
+    np.testing.assert_allclose(np.degrees(ph.edge_angle()), [-30.0, -36.0], atol=0.1)

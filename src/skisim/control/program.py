@@ -16,8 +16,10 @@ Sign conventions (``docs/theory/skier.md``): slope frame x down the fall line, y
 heading phi = atan2(v_y, v_x) of the CoM velocity; a left turn (d = +1) turns
 counter-clockwise seen from above; traverse angle beta = pi/2 + d phi, so a turn runs from
 beta_start (45 deg) through the fall line (90 deg) to beta_end (135 deg). Edge angles are
-signed as in :meth:`skisim.dynamics.physics.SkiPhysics.edge_angle`: positive = left edge
-down, i.e. a left turn has positive edge angles.
+signed in the toolkit's convention (``docs/theory/statics.md``, as reported by
+:meth:`skisim.dynamics.physics.SkiPhysics.edge_angle`): a positive angle is a right-handed
+roll about the ski's tip-ward long axis, which lowers the right edge; a left turn (both skis
+on their left edges) has negative edge angles, a right turn positive ones.
 """
 
 from __future__ import annotations
@@ -86,7 +88,8 @@ def turn_edge_angles(turn: int, direction: float, outer: float, inner: float, gr
     Returns
     -------
     (theta_left, theta_right) : floats
-        Positive = left edge down. In a left turn the right ski is the outer one. [rad]
+        Positive = right edge down (the toolkit's sign): a left turn has negative angles,
+        and its outer ski is the right one. [rad]
 
     Notes
     -----
@@ -97,8 +100,8 @@ def turn_edge_angles(turn: int, direction: float, outer: float, inner: float, gr
     a = min(outer * f, max_angle)
     b = min(inner * f, max_angle)
     if direction > 0:
-        return b, a
-    return -a, -b
+        return -b, -a
+    return a, b
 
 
 def cosine_blend(s):
@@ -155,11 +158,11 @@ def _evaluate(t, vx, vy, yaw, yaw_rate, program, state):
     a = min(outer * f, amax)
     b = min(inner * f, amax)
     if d > 0:
-        to_left = b
-        to_right = a
+        to_left = -b
+        to_right = -a
     else:
-        to_left = -a
-        to_right = -b
+        to_left = a
+        to_right = b
     if state[ST_PHASE] > 0.5:
         s = (t - state[ST_CHANGE_T0]) / T
         if s >= 1.0:
@@ -175,15 +178,16 @@ def _evaluate(t, vx, vy, yaw, yaw_rate, program, state):
         right = to_right
     state[ST_LEFT] = left
     state[ST_RIGHT] = right
-    # yaw servo: steer the yaw rate towards the carving rate v / (r_s cos theta_mean)
-    mean = 0.5 * (left + right)
+    # yaw servo: steer the yaw rate towards the carving rate v / (r_s cos theta_mean); the lean
+    # to the left (minus the mean edge angle) is > 0 in a left turn, as its yaw rate
+    lean = -0.5 * (left + right)
     zero = program[PR_SERVO_ZERO]
-    fade = mean / zero
+    fade = lean / zero
     if fade > 1.0:
         fade = 1.0
     elif fade < -1.0:
         fade = -1.0
-    target = speed / (program[PR_SIDECUT_RADIUS] * math.cos(mean)) * fade
+    target = speed / (program[PR_SIDECUT_RADIUS] * math.cos(lean)) * fade
     state[ST_TARGET_YAW_RATE] = target
     torque = 0.0
     if t <= state[ST_SERVO_UNTIL]:
@@ -262,7 +266,7 @@ def driving_targets(left, right, com_height, stance_width, leg_extension, max_le
     Parameters
     ----------
     left, right : float
-        Programmed signed edge angles (+ = left edge down). [rad]
+        Programmed signed edge angles (+ = right edge down). [rad]
     com_height : float
         h, the CoM height above the snow at zero lean. [m]
     stance_width : float
@@ -278,22 +282,23 @@ def driving_targets(left, right, com_height, stance_width, leg_extension, max_le
     Notes
     -----
     The skier leans about its CoM by the mean edge angle theta_m = (theta_l + theta_r) / 2
-    (roll hinge angle -theta_m: a rotation about +x lifts the left side). Each shank hinge
-    adds -(theta_i - theta_m). The skis hang at y_i = +-w/2 in the skier frame; both bases
+    (roll hinge angle theta_m: a rotation about +x lowers the right side). Each shank hinge
+    adds theta_i - theta_m. The skis hang at y_i = +-w/2 in the skier frame; both bases
     touch a snow plane at depth H below the CoM when the legs have the lengths
-    L_i = H / cos theta_m - y_i tan theta_m, with H = h (leg extension on, the CoM moves
-    parallel to the snow through the edge change) or L_i = h - y_i tan theta_m (fixed mean
+    L_i = H / cos theta_m + y_i tan theta_m, with H = h (leg extension on, the CoM moves
+    parallel to the snow through the edge change) or L_i = h + y_i tan theta_m (fixed mean
     leg). The factor 1 / cos theta_m of the common part is capped at ``max_leg_factor``
     (the CoM then sinks); the difference +-(w/2) tan theta_m that keeps both skis on the snow
     is not.
     """
     mean = 0.5 * (left + right)
-    out[0] = -mean
-    out[1] = -(left - mean)
-    out[2] = -(right - mean)
-    c = math.cos(mean)
+    out[0] = mean
+    out[1] = left - mean
+    out[2] = right - mean
+    lean = -mean                # the lean to the left, + in a left turn
+    c = math.cos(lean)
     inv = 1.0 / c if c > 1.0 / max_leg_factor else max_leg_factor
-    t = math.tan(mean)
+    t = math.tan(lean)
     half = 0.5 * stance_width
     if leg_extension > 0.5:
         out[3] = com_height * inv - half * t - com_height

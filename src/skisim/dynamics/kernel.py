@@ -42,6 +42,16 @@ N_PARAMS = 16
 # ------------------------------------------------------------------ output column indices
 O_DEPTH, O_NORMAL, O_LATERAL, O_SHEAR_USE, O_UNLOAD, O_LAT_VEL, O_FRICTION, O_EDGE_SINE = range(8)
 N_OUT = 8
+
+
+def edge_angle_of_sine(edge_sine):
+    """Edge angle in the toolkit's sign (+ = right edge down, ``docs/theory/dynamics.md``) of
+    the kernel's ``O_EDGE_SINE`` output, which is the sine of the roll the other way round
+    (minus the transverse axis' z component: the sign the kernel's compiled code was written
+    in; flipping it there would change the fastmath code and the trajectories' last bits). [rad]
+    """
+    return -np.arcsin(np.clip(edge_sine, -1.0, 1.0))
+
 # work array ``scratch`` (N_SCRATCH, K), rows (structure of arrays, so that the geometry loops
 # vectorise): force point (3), displaced area, edge depths d_L, d_R, unnormalised edge tangent
 # (x, y), edge depth, edge sine, eta_c; the gathered segment frames; the smoothed transverse

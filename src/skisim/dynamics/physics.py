@@ -262,15 +262,18 @@ class SkiPhysics:
 
     def local_edge_angle(self) -> np.ndarray:
         """Local edge angle of the running surface per sub-segment, (n_ski, n_sub). [rad]"""
-        return np.arcsin(np.clip(self.out[:, kn.O_EDGE_SINE], -1.0, 1.0)).reshape(self.n_ski, -1)
+        return kn.edge_angle_of_sine(self.out[:, kn.O_EDGE_SINE]).reshape(self.n_ski, -1)
 
     def edge_angle(self) -> np.ndarray:
-        """Edge angle of each ski at its binding segment (positive = left edge down). [rad]"""
+        """Edge angle of each ski at its binding segment. [rad]
+
+        The toolkit's sign (``docs/theory/statics.md``): a right-handed roll about the ski's
+        tip-ward long axis, positive = right edge (eta = -w) down."""
         d = self.data
         out = []
         for chain, ids in zip(self.layout.chains, self.chain_body_ids, strict=True):
             y_z = d.xmat[ids[chain.binding_segment], 7]
-            out.append(math.asin(max(-1.0, min(1.0, -y_z))))
+            out.append(math.asin(max(-1.0, min(1.0, y_z))))
         return np.array(out)
 
     def centre_of_mass(self) -> np.ndarray:

@@ -153,7 +153,7 @@ def kernel_fields(raw, n_ski: int) -> dict:
     col = lambda c: raw[:, :, c].reshape(raw.shape[0], n_ski, -1)  # noqa: E731
     return {"penetration": col(kn.O_DEPTH), "normal_force": col(kn.O_NORMAL),
             "lateral_force": col(kn.O_LATERAL), "shear_utilisation": col(kn.O_SHEAR_USE),
-            "local_edge_angle": np.arcsin(np.clip(col(kn.O_EDGE_SINE), -1.0, 1.0))}
+            "local_edge_angle": kn.edge_angle_of_sine(col(kn.O_EDGE_SINE))}
 
 
 def record_chunks(duration: float, dt: float, record_interval: float) -> list[int]:

@@ -9,7 +9,7 @@ Kinematic tree (``docs/theory/skier.md``; world = slope frame, x down the fall l
 ``skier``  the rigid skier body (mass, inertia). Joints at its CoM, in this order: slides along
     x, y, z, then hinges yaw (about the snow normal), pitch (about the yawed transverse axis)
     and roll (about the skis' long axis). The roll hinge is a driving constraint: a joint
-    equality whose ``eq_data`` is set to minus the mean programmed edge angle each step (the
+    equality whose ``eq_data`` is set to the mean programmed edge angle each step (the
     skier leans about the CoM, carving without angulation, chi = mean edge angle + 90 deg).
 ``shank_left/right``  weightless shanks with boot soles, each on a slide along the skier's
     axis (leg length) and a hinge about the ski's long axis at the boot sole (the ankle's
@@ -448,10 +448,10 @@ class SkierPhysics(SkiPhysics):
 
     # -------------------------------------------------------------- accessors
     def edge_angle(self) -> np.ndarray:
-        """Edge angle of each ski (left, right) at its mounting segment, + = left edge down.
-        [rad]"""
+        """Edge angle of each ski (left, right) at its mounting segment, + = right edge down
+        (the toolkit's sign, :meth:`SkiPhysics.edge_angle`). [rad]"""
         y_z = self.data.xmat[self.mount_body, 7]
-        return np.arcsin(np.clip(-y_z, -1.0, 1.0))
+        return np.arcsin(np.clip(y_z, -1.0, 1.0))
 
     def frame_velocity(self) -> np.ndarray:
         """Velocity of the skier body's CoM (the carrier's slides). [m/s]"""
@@ -571,9 +571,9 @@ def launch_skier(ph: SkierPhysics, v0: float, start_yaw_rate: bool = True):
     d.qvel[ph.carrier_dof[1]] = v0 * math.sin(yaw)
     if start_yaw_rate:
         st = ph.state
-        mean = 0.5 * (st[prog.ST_LEFT] + st[prog.ST_RIGHT])
+        lean = -0.5 * (st[prog.ST_LEFT] + st[prog.ST_RIGHT])   # > 0 in a left turn
         d.qvel[ph.carrier_dof[3]] = math.copysign(
-            v0 / (ph.ski.sidecut_radius * math.cos(mean)), mean)
+            v0 / (ph.ski.sidecut_radius * math.cos(lean)), lean)
     d.time = 0.0
     mujoco.mj_forward(m, d)
 
@@ -736,7 +736,7 @@ def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, con
         "yaw": ("rad", "angle of the skis' long axis from the fall line"),
         "yaw_rate": ("rad/s", "yaw rate about the snow normal"),
         "pitch": ("rad", "pitch of the skier-ski system (nose down +)"),
-        "roll": ("rad", "roll hinge angle (= minus the mean programmed edge angle)"),
+        "roll": ("rad", "roll hinge angle (= the mean programmed edge angle)"),
         "leg": ("m", "mean leg extension beyond the standing height"),
         "beta": ("rad", "traverse angle of the current program turn"),
         "turn": ("1", "program turn index (0 = first turn)"),
@@ -752,8 +752,8 @@ def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, con
     data_vars["speed"] = var(np.hypot(np.hypot(s["vx"][:n], s["vy"][:n]), s["vz"][:n]), T,
                              "m/s", "skier CoM speed")
     per_ski = {
-        "edge_angle": ("rad", "edge angle at the mounting segment (+ = left edge down)"),
-        "edge_target": ("rad", "programmed edge angle (+ = left edge down)"),
+        "edge_angle": ("rad", "edge angle at the mounting segment (+ = right edge down)"),
+        "edge_target": ("rad", "programmed edge angle (+ = right edge down)"),
         "track_x": ("m", "10th segment centre (base), down the fall line"),
         "track_y": ("m", "10th segment centre (base), across the slope"),
         "shank_torque": ("N m", "torque of the shank driving constraint"),
