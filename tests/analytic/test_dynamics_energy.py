@@ -4,8 +4,9 @@ import math
 
 import mujoco
 import numpy as np
+from skifactories import demo_ski
 
-from skisim.dynamics.model import build_sledge, demo_ski
+from skisim.dynamics.model import build_sledge
 from skisim.dynamics.physics import SkiPhysics
 from skisim.specs.dynamics import DynamicsSolver, Sledge
 

@@ -3,9 +3,9 @@
 import math
 
 import numpy as np
+from skifactories import demo_ski
 
 from skisim.analysis import turn_summary
-from skisim.dynamics.model import demo_ski
 from skisim.dynamics.simulate import simulate_turn
 from skisim.specs import Slope, Snow
 from skisim.specs.dynamics import DynamicsSolver, Sledge, TurnScenario

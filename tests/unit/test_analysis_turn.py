@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from skisim.analysis import (
-    fit_circle,
+    fit_track_circle,
     howe_radius,
     lift_off,
     quarter_circle_radius,
@@ -20,7 +20,7 @@ def test_fit_circle_recovers_a_noisy_arc():
     phi = np.linspace(0.2, 1.6, 200)
     x = 3.0 + 11.0 * np.cos(phi) + rng.normal(scale=0.01, size=phi.size)
     y = -2.0 + 11.0 * np.sin(phi) + rng.normal(scale=0.01, size=phi.size)
-    fit = fit_circle(x, y)
+    fit = fit_track_circle(x, y)
     assert fit["radius"] == pytest.approx(11.0, rel=2e-3)     # 1 cm noise on a 11 m arc
     assert fit["xc"] == pytest.approx(3.0, abs=0.05)
     assert fit["rms"] == pytest.approx(0.01, rel=0.2)

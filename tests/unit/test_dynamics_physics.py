@@ -4,8 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from skifactories import demo_ski
 
-from skisim.dynamics.model import demo_ski
 from skisim.dynamics.physics import DivergenceError
 from skisim.dynamics.simulate import prepare_sledge
 from skisim.specs import Slope, Snow

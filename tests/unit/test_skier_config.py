@@ -39,21 +39,26 @@ def test_bad_values_name_the_field():
         specs_from_config(_cfg(skier__mass=-1.0))
 
 
-def test_run_skier_case_returns_the_issue_4_json_keys():
+def test_a_short_skier_run_returns_the_issue_4_json_keys():
     import json
 
-    from skisim.dynamics.skier import run_skier_case
+    from skisim.analysis.sequence import sequence_summary
+    from skisim.dynamics.skier import simulate_sequence
 
-    summary, ds = run_skier_case(_cfg(scenario__duration=0.4))
-    for key in ("turns", "turn_count", "fall_line_distance_m", "penetration_range_m",
-                "simulated_s", "wall_time_s", "status"):
+    ds = simulate_sequence(**specs_from_config(_cfg(scenario__duration=0.4)))
+    summary = sequence_summary(ds)
+    for key in ("turns", "turn_count", "incomplete_turns", "fall_line_distance_m",
+                "penetration_range_m", "simulated_s", "wall_time_s", "status"):
         assert key in summary
-    assert summary["status"] == "completed"
+    assert summary["status"] == "completed" and ds.attrs["failed"] == 0
     assert summary["simulated_s"] == pytest.approx(0.4, abs=0.011)
-    turn = summary["turns"][0]
-    for key in ("mean_radius_m", "max_deviation_m", "beta_range_deg", "speed_start_m_s",
-                "speed_end_m_s"):
-        assert key in turn
+    # 0.4 s is the start of the first turn: no complete turn, no radius; the cut-short turn is
+    # listed as incomplete, without any turn measure
+    assert summary["turns"] == [] and summary["turn_count"] == 0
+    (cut,) = summary["incomplete_turns"]
+    assert cut["index"] == 1 and cut["direction"] == "left"
+    assert set(cut) == {"index", "direction", "t_start_s", "t_end_s", "beta_reached_deg"}
+    assert math.isnan(summary["turn_1_mean_radius_m"])
     json.dumps(summary, default=float)                       # serialisable for --json
     for name, var in ds.data_vars.items():
         assert "units" in var.attrs and "long_name" in var.attrs, name

@@ -139,6 +139,13 @@ def test_driving_constraints_track_the_program_through_an_edge_change(ski):
     assert np.degrees(float(ds["drive_error"].max())) < 0.1
     summary = sequence_summary(ds)
     assert summary["max_tracking_error_deg"] < 0.1
+    # the summary's turns are the complete ones; the others are listed without measures
+    assert summary["turn_count"] == len(summary["turns"])
+    assert all(t["completed"] for t in summary["turns"])
+    assert summary["incomplete_turns"]
+    assert all("mean_radius_m" not in t for t in summary["incomplete_turns"])
+    indices = sorted(t["index"] for t in summary["turns"] + summary["incomplete_turns"])
+    assert indices == list(range(1, len(indices) + 1))
 
 
 @pytest.mark.xfail(strict=True, reason="measured 10.93 / 11.20 m against 9.79 / 10.19 m (+12, +10 "

@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from skifactories import demo_ski
 
 from skisim.analysis import turn_summary
-from skisim.dynamics.model import GRAVITY, demo_ski
 from skisim.dynamics.simulate import launch, prepare_sledge, simulate_turn
-from skisim.specs import Slope, Snow
+from skisim.specs import GRAVITY, Slope, Snow
 from skisim.specs.dynamics import ContactSettings, Sledge, TurnScenario
 
 

@@ -1,7 +1,7 @@
 """Analysis of simulated turns: circle fits, Howe radii, skidding, lift-off, segmentation."""
 
 from .turn import (
-    fit_circle,
+    fit_track_circle,
     howe_radius,
     howe_radius_of_depth_profile,
     lift_off,
@@ -14,6 +14,6 @@ from .turn import (
     turned_angle,
 )
 
-__all__ = ["fit_circle", "howe_radius", "howe_radius_of_depth_profile", "lift_off",
+__all__ = ["fit_track_circle", "howe_radius", "howe_radius_of_depth_profile", "lift_off",
            "quarter_circle_radius", "quarter_circle_window", "slip_angle", "track_direction",
            "turn_segments", "turn_summary", "turned_angle"]

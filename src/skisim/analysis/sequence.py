@@ -6,7 +6,8 @@ nothing here knows about MuJoCo. Definitions (``docs/theory/skier.md``, section 
 - traverse angle beta = pi/2 + d phi with the heading phi = atan2(v_y, v_x) and the turn
   direction d (+1 left, -1 right); a turn runs from beta = 45 deg to 135 deg, where the next
   turn (other direction) starts at 45 deg;
-- the mean turn radius: least-squares circle (geometric distance, :func:`fit_circle`) through
+- the mean turn radius: least-squares circle (geometric distance,
+  :func:`skisim.analysis.turn.fit_track_circle`, the toolkit's one circle fit) through
   the trajectory of the right ski's 10th segment centre projected on the snow, for beta from
   60 to 120 deg, with the maximum deviation of those points from the circle;
 - bending radius of a ski: the contact length divided by the sum of the bending hinges'
@@ -29,14 +30,14 @@ import math
 
 import numpy as np
 
-from .turn import fit_circle, howe_radius_of_depth_profile
+from ..specs import GRAVITY
+from .turn import fit_track_circle, howe_radius_of_depth_profile
 
 __all__ = ["heading_angle", "traverse_angle", "segment_turns", "turn_radius_fit",
            "bending_radius", "bent_edge_radius", "lateral_force_demand", "turn_metrics",
            "sequence_summary", "WINDOW_DEG"]
 
 WINDOW_DEG = (60.0, 120.0)
-GRAVITY = 9.81
 
 
 def heading_angle(vx, vy):
@@ -125,7 +126,7 @@ def segment_turns(vx, vy, first_direction=None, beta_start=BETA_START, beta_end=
 def turn_radius_fit(x, y, beta, window_deg=WINDOW_DEG):
     """Least-squares circle through the points with beta inside ``window_deg``.
 
-    Returns the :func:`fit_circle` dict plus ``mask`` (the samples used) and ``beta_range``
+    Returns the :func:`fit_track_circle` dict plus ``mask`` (the samples used) and ``beta_range``
     (smallest, largest beta of those samples) [rad]; NaN radius with fewer than 5 points.
     """
     beta = np.asarray(beta, float)
@@ -136,7 +137,7 @@ def turn_radius_fit(x, y, beta, window_deg=WINDOW_DEG):
                "max": math.nan}
         out.update(mask=mask, beta_range=(math.nan, math.nan))
         return out
-    fit = fit_circle(np.asarray(x)[mask], np.asarray(y)[mask])
+    fit = fit_track_circle(np.asarray(x)[mask], np.asarray(y)[mask])
     fit["mask"] = mask
     fit["beta_range"] = (float(beta[mask].min()), float(beta[mask].max()))
     return fit
@@ -319,25 +320,41 @@ def _wrap(a):
 def sequence_summary(ds) -> dict:
     """Scalar results of a sequence of turns (the JSON of ``skisim turn --json``).
 
-    Keys: ``turns`` (list of :func:`turn_metrics` dicts with ``mean_radius_m``,
-    ``max_deviation_m``, ``beta_range_deg``, ``speed_start_m_s``, ``speed_end_m_s`` and the
-    bending/torsion/balance/torque measures), ``turn_count`` (completed turns),
+    Keys: ``turns`` (list of :func:`turn_metrics` dicts of the **complete** turns only, each
+    with its ``index`` in the sequence (1-based), ``mean_radius_m``, ``max_deviation_m``,
+    ``beta_range_deg``, ``speed_start_m_s``, ``speed_end_m_s`` and the
+    bending/torsion/balance/torque measures), ``turn_count`` (their number),
+    ``incomplete_turns`` (the turns that did not reach beta_end, typically the one the run's
+    end cut short: ``index``, ``direction``, ``t_start_s``, ``t_end_s``,
+    ``beta_reached_deg``, and no radius or other turn measure),
     ``fall_line_distance_m`` (distance of the track point down the fall line),
     ``penetration_range_m`` ([smallest, largest] peak edge penetration of the loaded ski in
-    the fitting windows), ``speed_start_m_s``, ``speed_end_m_s``, ``turn_k_mean_radius_m`` and
-    ``turn_k_max_deviation_m`` for k = 1, 2, 3 (flat, for studies), ``max_tracking_error_deg``
-    (driving constraints), ``simulated_s``, ``wall_time_s``, ``wall_per_simulated``,
-    ``status``.
+    the fitting windows of the complete turns), ``speed_start_m_s``, ``speed_end_m_s``,
+    ``turn_k_mean_radius_m`` and ``turn_k_max_deviation_m`` for k = 1, 2, 3 (the k-th turn
+    of the sequence, NaN if it is incomplete or missing; flat, for studies),
+    ``max_tracking_error_deg`` (driving constraints), ``simulated_s``, ``wall_time_s``,
+    ``wall_per_simulated``, ``status``.
     """
     a = ds.attrs
     first = 1.0 if a.get("first_turn", "left") == "left" else -1.0
     vx, vy = ds["vx"].values, ds["vy"].values
-    turns = segment_turns(vx, vy, first)
-    metrics = []
-    for k, turn in enumerate(turns):
+    time = ds["time"].values
+    metrics, turns, incomplete = [], [], []
+    for k, turn in enumerate(segment_turns(vx, vy, first)):
+        if not turn["completed"]:
+            beta = turn["beta"]
+            incomplete.append({
+                "index": k + 1,
+                "direction": "left" if turn["direction"] > 0 else "right",
+                "t_start_s": float(time[turn["start"]]),
+                "t_end_s": float(time[turn["stop"] - 1]),
+                "beta_reached_deg": float(np.degrees(beta.max())) if beta.size else math.nan,
+            })
+            continue
         m = turn_metrics(ds, turn)
         m["index"] = k + 1
         metrics.append(m)
+        turns.append(turn)
     right = list(ds["ski"].values).index("right")
     tx = ds["track_x"].values[:, right]
     peaks = []
@@ -355,7 +372,8 @@ def sequence_summary(ds) -> dict:
     simulated = float(a["simulated_s"])
     out = {
         "turns": metrics,
-        "turn_count": int(sum(1 for m in metrics if m["completed"])),
+        "turn_count": len(metrics),
+        "incomplete_turns": incomplete,
         "fall_line_distance_m": float(tx[-1] - tx[0]),
         "penetration_range_m": pen_range,
         "speed_start_m_s": float(speed[0]),
@@ -365,8 +383,9 @@ def sequence_summary(ds) -> dict:
         "wall_per_simulated": float(a["run_wall_time_s"]) / max(simulated, 1e-9),
         "status": a["status"],
     }
+    by_index = {m["index"]: m for m in metrics}
     for k in range(1, 4):       # flat scalars for study tables (lists are not kept there)
-        turn = metrics[k - 1] if len(metrics) >= k else {}
+        turn = by_index.get(k, {})
         out[f"turn_{k}_mean_radius_m"] = turn.get("mean_radius_m", math.nan)
         out[f"turn_{k}_max_deviation_m"] = turn.get("max_deviation_m", math.nan)
     if "drive_error" in ds:

@@ -9,10 +9,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import least_squares
+
+from ..statics.circle import fit_circle
 
 __all__ = [
-    "fit_circle",
+    "fit_track_circle",
     "howe_radius",
     "track_direction",
     "turned_angle",
@@ -27,8 +28,9 @@ __all__ = [
 LIFT_OFF_FRACTION = 0.02   # a ski carrying < 2 % of the total normal force counts as lifted
 
 
-def fit_circle(x, y):
-    """Least-squares circle through points (geometric distance).
+def fit_track_circle(x, y) -> dict:
+    """The toolkit's least-squares circle (:func:`skisim.statics.circle.fit_circle`, geometric
+    distance) through a track, with the largest deviation of its points.
 
     Parameters
     ----------
@@ -38,33 +40,17 @@ def fit_circle(x, y):
     Returns
     -------
     dict
-        ``xc``, ``yc`` centre [m], ``radius`` [m], ``rms`` and ``max`` deviation of the points
-        from the circle [m].
-
-    Notes
-    -----
-    Start from the algebraic (Kasa) fit x^2 + y^2 + D x + E y + F = 0, then minimise
-    sum (|p_i - c| - r)^2 with scipy's trust-region least squares.
+        ``xc``, ``yc`` centre [m], ``radius`` [m] (inf for collinear points), ``rms`` and
+        ``max`` deviation of the points from the circle [m]; NaN for fewer than 3 points.
     """
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
-    if x.size < 3:
-        return {"xc": math.nan, "yc": math.nan, "radius": math.nan, "rms": math.nan,
-                "max": math.nan}
-    A = np.column_stack([x, y, np.ones_like(x)])
-    b = -(x**2 + y**2)
-    (D, E, F), *_ = np.linalg.lstsq(A, b, rcond=None)
-    xc, yc = -D / 2, -E / 2
-    r0 = math.sqrt(max(xc**2 + yc**2 - F, 1e-12))
-
-    def resid(p):
-        return np.hypot(x - p[0], y - p[1]) - p[2]
-
-    sol = least_squares(resid, [xc, yc, r0], method="lm")
-    xc, yc, r = sol.x
-    res = resid(sol.x)
-    return {"xc": float(xc), "yc": float(yc), "radius": float(abs(r)),
-            "rms": float(np.sqrt(np.mean(res**2))), "max": float(np.abs(res).max())}
+    xc, yc, radius, rms = fit_circle(x, y)
+    if np.isfinite(radius):
+        deviation = float(np.abs(np.hypot(x - xc, y - yc) - radius).max())
+    else:
+        deviation = math.nan if x.size < 3 else float(rms)
+    return {"xc": xc, "yc": yc, "radius": radius, "rms": rms, "max": deviation}
 
 
 def howe_radius(sidecut_radius, edge_angle, penetration=0.0, sidecut_depth=None):
@@ -170,13 +156,13 @@ def quarter_circle_window(direction, speed=None, min_speed=0.1):
 def quarter_circle_radius(x, y, vx, vy):
     """Average turn radius: least-squares circle of the quarter-circle window (seed 001).
 
-    Returns the :func:`fit_circle` dict plus ``turned_deg`` (turn angle covered by the window)
+    Returns the :func:`fit_track_circle` dict plus ``turned_deg`` (turn angle covered by the window)
     and ``completed`` (a full quarter circle was available).
     """
     direction = track_direction(vx, vy)
     speed = np.hypot(vx, vy)
     mask, completed = quarter_circle_window(direction, speed)
-    fit = fit_circle(np.asarray(x)[mask], np.asarray(y)[mask])
+    fit = fit_track_circle(np.asarray(x)[mask], np.asarray(y)[mask])
     turned = turned_angle(direction)[mask]
     fit["turned_deg"] = float(np.degrees(turned.max())) if turned.size else 0.0
     fit["completed"] = completed
@@ -232,7 +218,9 @@ def turn_summary(ds) -> dict:
     """Scalar results of one sledge turn (the JSON of ``skisim turn --json``).
 
     Keys: ``turn_radius_m`` (quarter-circle fit), ``turn_fit_rms_m``, ``turned_deg``,
-    ``quarter_circle_completed``, ``howe_radius_m`` (r_H0 = r_s cos theta),
+    ``quarter_circle_completed``, ``turn_fit_partial`` (True when the fit window covers less
+    than the quarter circle: the run stopped, tipped or ended before turning 90 deg, and the
+    radius describes only the ``turned_deg`` it covers), ``howe_radius_m`` (r_H0 = r_s cos theta),
     ``howe_radius_4mm_m`` (r_H4), ``mean_penetration_m`` (time mean over the fitted window of
     the mean edge penetration between the contact points of both skis),
     ``howe_radius_penetration_m`` (Howe radius for that penetration), ``howe_radius_profile_m``
@@ -287,6 +275,7 @@ def turn_summary(ds) -> dict:
         "fit_end_s": float(ds["time"].values[mask][-1]),
         "turned_deg": fit["turned_deg"],
         "quarter_circle_completed": fit["completed"],
+        "turn_fit_partial": not fit["completed"],
         "howe_radius_m": float(howe_radius(rs, theta)),
         "howe_radius_4mm_m": float(howe_radius(rs, theta, 0.004, s)),
         "howe_radius_penetration_m": r_pen,

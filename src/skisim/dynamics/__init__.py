@@ -19,7 +19,6 @@ _LAZY = {
     "DivergenceError": "skisim.dynamics.physics",
     "build_sledge": "skisim.dynamics.model",
     "build_clamped_ski": "skisim.dynamics.model",
-    "demo_ski": "skisim.dynamics.model",
     "sledge_mjcf": "skisim.dynamics.run",
     "run_turn_config": "skisim.dynamics.run",
 }

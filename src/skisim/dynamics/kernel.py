@@ -29,8 +29,11 @@ Per sub-segment diagnostics are written to ``out`` (K, N_OUT), see the ``O_*`` i
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from .._numba import njit_cached
 from ..snow import laws
 
 # ------------------------------------------------------------------ parameter vector indices
@@ -79,7 +82,7 @@ def _axes(xmat, body):
 
 
 def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
-                             sub_int, sub_float, ski_start, params):
+                             sub_int, sub_float, ski_start, params, geometry=None):
     """Snow contact forces on all sub-segments: the numpy reference.
 
     Parameters
@@ -91,6 +94,11 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
         ``MjModel.body_rootid``.
     sub_int, sub_float, ski_start, params : arrays
         Static layout and parameters (module docstring).
+    geometry : dict, optional
+        Filled with the per sub-segment edge depths ``depth_left``, ``depth_right`` [m], the
+        lateral velocity ``v_lat`` [m/s], the rightward in-plane normal ``n_right`` (K, 3)
+        [-] and the force point ``point`` (K, 3) [m] (what :func:`groove_shear_reference`
+        needs).
 
     Returns
     -------
@@ -183,6 +191,9 @@ def contact_forces_reference(xpos, xmat, xipos, cvel, subtree_com, body_rootid,
     mu = laws.friction_coefficient(speed, params[P_MU0], params[P_MU1])
     F_fric = -mu * Fp * v_tan / np.sqrt(v_tan**2 + params[P_V_FRICTION] ** 2)
 
+    if geometry is not None:
+        geometry.update(depth_left=depth_left, depth_right=depth_right, v_lat=v_lat,
+                        n_right=n_right, point=point)
     force = F_lat[:, None] * n_right + F_fric[:, None] * th
     force[:, 2] += Fp
     torque = np.cross(point - xipos[body], force)
@@ -693,6 +704,101 @@ def contact_forces_numba(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_
         scratch = new_scratch(sub_int.shape[0])
     get_numba_kernel()(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                        ski_start, params, xfrc, out, scratch)
+
+
+# ------------------------------------------------------------------ groove shear (skier option)
+def groove_shear_force(depth_left, depth_right, v_lat, length, shear_strength, v_shear):
+    """Extra shear force of an edge held in its groove (``Skier.groove_shear``), numpy.
+
+    The seed's one-sided law resists a sub-segment's lateral motion only by the depth of the
+    edge it moves towards (``contact_forces_reference``); in its groove the edge also resists
+    the other way. The extra force tops the resisting depth up to the deeper edge's,
+    F = -sign(v_l) p* max(e_l, e_r) L min(1, |v_l| / v_r) in total
+    (``docs/theory/skier.md``).
+
+    Parameters
+    ----------
+    depth_left, depth_right : array
+        Edge depths below the snow surface (negative: above). [m]
+    v_lat : array
+        Lateral velocity along the rightward in-plane normal. [m/s]
+    length : array
+        Sub-segment lengths L. [m]
+    shear_strength : float
+        p*. [Pa]
+    v_shear : float
+        Regularisation velocity v_r of the shear ramp. [m/s]
+
+    Returns
+    -------
+    array
+        The extra force along the rightward in-plane normal, 0 out of the snow. [N]
+    """
+    d_l = np.maximum(depth_left, 0.0)
+    d_r = np.maximum(depth_right, 0.0)
+    deep = np.maximum(d_l, d_r)
+    ramp_r = np.clip(v_lat / v_shear, 0.0, 1.0)
+    ramp_l = np.clip(-v_lat / v_shear, 0.0, 1.0)
+    extra = -shear_strength * length * ((deep - d_l) * ramp_r - (deep - d_r) * ramp_l)
+    return np.where(deep > 0.0, extra, 0.0)
+
+
+def groove_shear_reference(geometry, sub_int, sub_float, params, xipos, xfrc, out):
+    """Add the groove shear (:func:`groove_shear_force`) to the reference kernel's body
+    wrenches ``xfrc`` (nbody, 6) and lateral forces ``out[:, O_LATERAL]`` in place, from the
+    ``geometry`` that :func:`contact_forces_reference` filled. [N], [N m]"""
+    extra = groove_shear_force(geometry["depth_left"], geometry["depth_right"],
+                               geometry["v_lat"], sub_float[:, 2], params[P_SHEAR],
+                               params[P_V_SHEAR])
+    body = sub_int[:, 0]
+    force = extra[:, None] * geometry["n_right"]
+    np.add.at(xfrc[:, 0:3], body, force)
+    np.add.at(xfrc[:, 3:6], body, np.cross(geometry["point"] - xipos[body], force))
+    out[:, O_LATERAL] += extra
+    return extra
+
+
+def _groove_shear_loop(scratch, sub_int, sub_float, params, xipos, xfrc, out):
+    # compiled twin of groove_shear_reference on the numba kernel's scratch rows, after it
+    pstar = params[P_SHEAR]
+    v_r = params[P_V_SHEAR]
+    for k in range(sub_int.shape[0]):
+        dL = max(scratch[S_DL, k], 0.0)
+        dR = max(scratch[S_DR, k], 0.0)
+        deep = max(dL, dR)
+        if deep <= 0.0:
+            continue
+        v_lat = scratch[S_VLAT, k]
+        ramp_r = min(1.0, max(0.0, v_lat / v_r))
+        ramp_l = min(1.0, max(0.0, -v_lat / v_r))
+        L = sub_float[k, 2]
+        extra = -pstar * L * ((deep - dL) * ramp_r - (deep - dR) * ramp_l)
+        if extra == 0.0:
+            continue
+        tx = scratch[S_TX, k]
+        ty = scratch[S_TY, k]
+        tn = math.sqrt(tx * tx + ty * ty)
+        fx = extra * ty / tn
+        fy = -extra * tx / tn
+        b = sub_int[k, 0]
+        ax = scratch[S_PX, k] - xipos[b, 0]
+        ay = scratch[S_PY, k] - xipos[b, 1]
+        az = scratch[S_PZ, k] - xipos[b, 2]
+        xfrc[b, 0] += fx
+        xfrc[b, 1] += fy
+        xfrc[b, 3] += -az * fy
+        xfrc[b, 4] += az * fx
+        xfrc[b, 5] += ax * fy - ay * fx
+        scratch[S_FLAT, k] += extra
+        if params[P_SKIP_DIAGNOSTICS] < 0.5:
+            out[k, O_LATERAL] += extra
+
+
+def get_groove_shear():
+    """``groove_shear(scratch, sub_int, sub_float, params, xipos, xfrc, out)``, compiled: the
+    groove shear (:func:`groove_shear_reference`) on the numba kernel's scratch, added to the
+    body wrenches ``xfrc``, the scratch's lateral forces and (unless skipped) ``out``."""
+    return njit_cached(_groove_shear_loop)
 
 
 def new_scratch(n_sub: int) -> np.ndarray:

@@ -18,41 +18,11 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from ..specs import Ski, SpecError
+from ..specs import GRAVITY, Ski, SpecError
 from ..specs.dynamics import ContactSettings, DynamicsSolver, Sledge
 
 __all__ = ["SkiChain", "ModelLayout", "segment_boundaries", "segment_properties",
-           "add_ski_chain", "build_clamped_ski", "build_sledge", "demo_ski"]
-
-GRAVITY = 9.81
-
-
-def demo_ski(length=1.70, sidecut_radius=12.5, name="demo170") -> Ski:
-    """A smooth test ski (assumed data, not a product): circular-arc sidecut, bell-shaped EI.
-
-    Plan form: contact points at 0.12 m and 1.58 m, sidecut of radius ``sidecut_radius``
-    between them, tail/tip tapering to the ends. EI 45 -> 420 -> 45 N m^2, GJ 30 -> 260 N m^2
-    (DESIGN.md section 6 magnitudes), 1.15 kg/m, 15 mm thick, no camber.
-    """
-    xi = np.linspace(0.0, length, 171)
-    tail, shovel = 0.12, length - 0.12
-    chord = shovel - tail
-    mid = 0.5 * (tail + shovel)
-    w_contact = 0.115
-    inner = (xi >= tail) & (xi <= shovel)
-    sag = np.sqrt(np.maximum(sidecut_radius**2 - (xi - mid) ** 2, 0.0)) \
-        - math.sqrt(sidecut_radius**2 - (chord / 2) ** 2)
-    half = np.where(inner, w_contact / 2 - sag, 0.0)
-    ends = xi < tail
-    half = np.where(ends, w_contact / 2 - 0.012 * ((tail - xi) / tail) ** 2, half)
-    ends = xi > shovel
-    half = np.where(ends, w_contact / 2 - 0.02 * ((xi - shovel) / (length - shovel)) ** 2, half)
-    bell = np.sin(np.pi * np.clip((xi - 0.05) / (length - 0.1), 0, 1)) ** 2
-    EI = 45.0 + 375.0 * bell
-    GJ = 30.0 + 230.0 * bell
-    return Ski(xi=xi, width=2 * half, EI=EI, GJ=GJ, mass_per_length=np.full(xi.size, 1.15),
-               thickness=np.full(xi.size, 0.015), tail_contact_xi=tail, shovel_contact_xi=shovel,
-               name=name, provenance="skisim.dynamics.model.demo_ski: assumed test data")
+           "add_ski_chain", "build_clamped_ski", "build_sledge"]
 
 
 def segment_boundaries(ski: Ski, segments: int, layout: str = "equal") -> np.ndarray:

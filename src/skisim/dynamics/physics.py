@@ -22,19 +22,59 @@ from . import engine
 from . import kernel as kn
 from .model import ModelLayout
 
-__all__ = ["DivergenceError", "SkiPhysics"]
+__all__ = ["DivergenceError", "SkiPhysics", "REMEDY_TIMESTEP", "PENETRATION_LIMIT_WIDTHS"]
+
+REMEDY_TIMESTEP = "try a smaller dynamics.timestep"
+# an edge deeper in the snow than the ski is wide (PENETRATION_LIMIT_WIDTHS x its widest full
+# width, ~0.1 m; about 10x a ski's thickness) has left the model's range: the p = H e law of a
+# ski pressed into a half-space of snow, its cross-section above the surface. Real pistes give
+# millimetres to a few centimetres; deeper is a blow-up or a snow too soft to carry the ski.
+PENETRATION_LIMIT_WIDTHS = 1.0
 
 _RULES = {"none": laws.UNLOADING_NONE, "seed002": laws.UNLOADING_SEED002,
           "seed001": laws.UNLOADING_SEED001}
 
 
 class DivergenceError(RuntimeError):
-    """The simulation blew up: names the time, the body and the offending value."""
+    """A numerical failure of a dynamics run: the state is not finite, a body is faster than
+    ``dynamics.max_speed``, an edge is deeper than the model's range, or MuJoCo flagged a bad
+    state. An error, not a result (``docs/theory/dynamics.md``: outcomes and failures).
 
-    def __init__(self, time, body, quantity, value):
+    Attributes
+    ----------
+    time : float
+        Simulated time of the failure, of the settling if ``stage`` is "settling" (its clock
+        starts at 0 too). [s]
+    body : str
+        The MuJoCo body it was found on.
+    quantity : str
+        What went wrong, with its unit.
+    value : float
+        Its value.
+    remedy : str
+        The config key to change.
+    stage : str
+        "run" or "settling".
+    partial : xarray.Dataset or None
+        The run recorded up to the failure (``attrs["status"] = "diverged"``,
+        ``attrs["failed"] = 1``) for diagnosis; None if it failed before the launch. Set by
+        ``simulate_turn`` / ``simulate_sequence``.
+    """
+
+    def __init__(self, time, body, quantity, value, remedy: str = REMEDY_TIMESTEP,
+                 stage: str = "run"):
         self.time, self.body, self.quantity, self.value = time, body, quantity, value
-        super().__init__(f"simulation diverged at t = {time:.4f} s: body '{body}' has "
-                         f"{quantity} = {value!r}; try a smaller solver.timestep")
+        self.remedy, self.stage = remedy, stage
+        self.partial = None
+        shown = f"{value:.6g}" if isinstance(value, float | int) else repr(value)
+        when = f"t = {time:.4f} s" + (" of the settling" if stage == "settling" else "")
+        super().__init__(f"simulation diverged at {when}: body '{body}' has {quantity} = "
+                         f"{shown}; {remedy}")
+
+    def while_settling(self) -> DivergenceError:
+        """The same failure, stated as found while settling (before the launch)."""
+        return DivergenceError(self.time, self.body, self.quantity, self.value, self.remedy,
+                               stage="settling")
 
 
 def compiled_sledge_loop():
@@ -75,6 +115,7 @@ class SkiPhysics:
         self.snow = snow
         self.contact = contact or ContactSettings()
         self.max_speed = max_speed
+        self.last_checked_time = 0.0    # time of the last passed check_divergence [s]
         m = self.model
         name2id = lambda kind, n: mujoco.mj_name2id(m, kind, n)  # noqa: E731
         rows_i, rows_f, start = [], [], [0]
@@ -91,6 +132,9 @@ class SkiPhysics:
         self.sub_int = np.ascontiguousarray(rows_i, dtype=np.int64)
         self.sub_float = np.ascontiguousarray(rows_f, dtype=float)
         self.ski_start = np.asarray(start, dtype=np.int64)
+        # deeper than this is a failure, not a result (PENETRATION_LIMIT_WIDTHS) [m]
+        self.max_penetration = (PENETRATION_LIMIT_WIDTHS * 2.0 * float(self.sub_float[:, 3].max())
+                                if rows_f else math.inf)
         self.n_ski = len(layout.chains)
         self.n_sub_per_ski = int(start[1] - start[0]) if self.n_ski else 0
         self.xi = self.sub_float[: self.n_sub_per_ski, 5].copy()
@@ -219,23 +263,64 @@ class SkiPhysics:
             contact(*args)
             step2(m, d)
 
+    def body_name(self, body_id: int) -> str:
+        """The MuJoCo name of body ``body_id`` (``"body <id>"`` if it has none)."""
+        name = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, int(body_id))
+        return name or f"body {int(body_id)}"
+
+    def _body_of_qpos(self, index: int) -> int:
+        """The body whose joint holds qpos[index]."""
+        m = self.model
+        joint = int(np.searchsorted(m.jnt_qposadr, index, side="right")) - 1
+        return int(m.jnt_bodyid[max(joint, 0)])
+
+    def _non_finite_body(self) -> int:
+        """A body with a non-finite position, qpos or qvel (the first found)."""
+        d, m = self.data, self.model
+        rows = np.where(~np.isfinite(d.xpos).all(axis=1))[0]
+        if rows.size:
+            return int(rows[0])
+        bad_q = np.where(~np.isfinite(d.qpos))[0]
+        if bad_q.size:
+            return self._body_of_qpos(int(bad_q[0]))
+        bad_v = np.where(~np.isfinite(d.qvel))[0]
+        return int(m.dof_bodyid[bad_v[0]]) if bad_v.size else max(self.frame_id, 0)
+
     def check_divergence(self):
-        """Raise :class:`DivergenceError` if the state is not finite or a body is too fast."""
+        """Raise :class:`DivergenceError` if the state is not finite, a body is faster than
+        ``max_speed``, an edge is deeper than ``max_penetration`` or MuJoCo flagged a bad
+        state since the last check."""
         d, m = self.data, self.model
         bad = engine.state_check(d.qpos, d.qvel, d.cvel, self.max_speed)
         if bad == -2:
-            rows = np.where(~np.isfinite(d.xpos).all(axis=1))[0]
-            body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(rows[0])) if rows.size \
-                else "?"
-            raise DivergenceError(d.time, body, "a non-finite state", float("nan"))
+            raise DivergenceError(d.time, self.body_name(self._non_finite_body()),
+                                  "a non-finite state", float("nan"))
         if bad >= 0:
-            raise DivergenceError(d.time, mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, bad),
-                                  "speed [m/s]", float(np.linalg.norm(d.cvel[bad, 3:6])))
+            raise DivergenceError(d.time, self.body_name(bad), "speed [m/s]",
+                                  float(np.linalg.norm(d.cvel[bad, 3:6])))
         for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
                   mujoco.mjtWarning.mjWARN_BADQVEL):
-            if d.warning[int(w)].number > 0:
-                raise DivergenceError(d.time, "?", f"MuJoCo warning {w.name}",
-                                      d.warning[int(w)].lastinfo)
+            warning = d.warning[int(w)]
+            if warning.number > 0:
+                # MuJoCo has reset the state (and the clock): report the last checked time;
+                # lastinfo is the offending qpos (BADQPOS) or dof index
+                index = int(warning.lastinfo)
+                body = (self._body_of_qpos(index) if w == mujoco.mjtWarning.mjWARN_BADQPOS
+                        else int(m.dof_bodyid[min(index, m.nv - 1)]))
+                raise DivergenceError(self.last_checked_time, self.body_name(body),
+                                      f"a bad state in the steps after (MuJoCo {w.name}, which "
+                                      "reset the state) at index", index)
+        if self.snow is not None and self.sub_int.shape[0]:
+            depth = self.out[:, kn.O_DEPTH]
+            k = int(np.argmax(depth))
+            if depth[k] > self.max_penetration:
+                raise DivergenceError(
+                    d.time, self.body_name(self.sub_int[k, 0]), "edge penetration [m]",
+                    float(depth[k]),
+                    remedy=(f"deeper than the model's range ({self.max_penetration:.3g} m, the "
+                            "ski's width): the snow does not carry the ski; check "
+                            "snow.hardness, or try a smaller dynamics.timestep"))
+        self.last_checked_time = float(d.time)
 
     # ------------------------------------------------------------------ accessors
     @property

@@ -10,8 +10,11 @@ Public entry point: :func:`simulate_turn`. The procedure (``docs/theory/sledge.m
    stronger joint damping, so the run starts from rest in equilibrium instead of a drop;
 4. reset the clock and all velocities, launch with ``v0`` along the skis, switch on the full
    gravity and integrate for ``duration``, recording every ``solver.record_interval``;
-5. stop early with a status: "stopped" (speed below 0.05 m/s), "tipped" (the frame rolled or
-   pitched more than 45 deg beyond its start), "diverged".
+5. stop early with a physical outcome, which is a result: "stopped" (speed below 0.05 m/s),
+   "tipped" (the frame rolled or pitched more than 45 deg beyond its start); or fail: a
+   numerical failure (non-finite state, a body faster than ``dynamics.max_speed``, an edge
+   deeper than the ski is wide, a MuJoCo bad-state warning) raises :class:`DivergenceError`
+   with the partial Dataset (status "diverged", ``failed = 1``) as its ``partial``.
 """
 
 from __future__ import annotations
@@ -26,15 +29,17 @@ import xarray as xr
 
 from .. import __version__
 from ..snow import laws
-from ..specs import Ski, Slope, Snow
+from ..specs import GRAVITY, Ski, Slope, Snow
 from ..specs.dynamics import ContactSettings, DynamicsSolver, Sledge, TurnScenario
 from . import kernel as kn
-from .model import GRAVITY, build_sledge
+from .model import build_sledge
 from .physics import DivergenceError, SkiPhysics
 
-__all__ = ["simulate_turn", "prepare_sledge", "launch", "STATUS_COMPLETED"]
+__all__ = ["simulate_turn", "prepare_sledge", "launch", "STATUS_COMPLETED", "STATUS_DIVERGED",
+           "result_or_raise"]
 
 STATUS_COMPLETED = "completed"
+STATUS_DIVERGED = "diverged"        # the status of a failed run's partial Dataset
 STOP_SPEED = 0.05          # m/s: below this after the launch the sledge has stopped
 TIP_ANGLE = math.radians(45.0)
 
@@ -94,12 +99,18 @@ def settle_at_rest(ph, snow, contact, solver, slope, settle: bool = True) -> Non
         ph.set_snow(snow, normal_damping=solver.settle_damping)
         damping = m.dof_damping.copy()
         m.dof_damping[:] = damping * solver.settle_joint_damping_factor
+        # one compiled call and one check at its end: splitting the settling into checked
+        # chunks changes the compiled loop's last bits (its skipped diagnostics)
         ph.step(int(round(solver.settle_time / m.opt.timestep)))
-        ph.check_divergence()
+        try:
+            ph.check_divergence()
+        except DivergenceError as exc:
+            raise exc.while_settling() from None
         m.dof_damping[:] = damping
         ph.set_snow(snow, normal_damping=contact.normal_damping)
     d.qvel[:] = 0.0
     d.time = 0.0
+    ph.last_checked_time = 0.0
     mujoco.mj_forward(m, d)
 
 
@@ -173,15 +184,16 @@ def run_recorded(ph, make_recorder, duration: float, solver, progress, stop):
     steps (:func:`record_chunks`) each followed by a record, a progress update and the
     model's ``stop(ph, rec)`` check, which returns ``(status, message)`` to end the run or None.
 
-    Returns ``(rec, status, message, run_wall)``: the recorder ``make_recorder(n_records)``;
-    "completed", the stop's status, or "diverged" (:class:`DivergenceError`); the wall time of
-    the chunks. [s]
+    Returns ``(rec, status, message, run_wall, failure)``: the recorder
+    ``make_recorder(n_records)``; "completed", the stop's status, or "diverged"; the wall time
+    of the chunks [s]; the :class:`DivergenceError` that ended the run, or None (the caller
+    builds the partial Dataset and raises it, :func:`result_or_raise`).
     """
     chunks = record_chunks(duration, ph.model.opt.timestep, solver.record_interval)
     rec = make_recorder(len(chunks) + 1)
     ph.step(1)            # one step so the kernel outputs describe the launch state
     rec.record()
-    status, message = STATUS_COMPLETED, ""
+    status, message, failure = STATUS_COMPLETED, "", None
     update = _progress_bar(progress, duration)
     run0 = _time.perf_counter()
     try:
@@ -195,11 +207,22 @@ def run_recorded(ph, make_recorder, duration: float, solver, progress, stop):
                 status, message = ended
                 break
     except DivergenceError as exc:
-        status, message = "diverged", str(exc)
+        status, message, failure = STATUS_DIVERGED, str(exc), exc
     run_wall = _time.perf_counter() - run0
     if update and status != STATUS_COMPLETED:
         update(duration, duration)
-    return rec, status, message, run_wall
+    return rec, status, message, run_wall, failure
+
+
+def result_or_raise(ds: xr.Dataset, failure: DivergenceError | None) -> xr.Dataset:
+    """The run's Dataset (``attrs["failed"] = 0``), or raise ``failure`` with the Dataset,
+    marked ``failed = 1``, attached as its ``partial`` (a diverged run is an error, not a
+    result; the partial record is for diagnosis)."""
+    ds.attrs["failed"] = int(failure is not None)
+    if failure is not None:
+        failure.partial = ds
+        raise failure
+    return ds
 
 
 def stopped(ph):
@@ -267,8 +290,14 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
     xarray.Dataset
         Dims ``time`` [s], ``ski`` ("left", "right"), ``xi`` [m]; track ``x``, ``y`` of the
         frame's mass centre on the snow plane, velocities, heading, edge angles, per
-        sub-segment penetration, normal and lateral forces, shear utilisation. Attrs: status,
-        wall time, the specs, ski sidecut radius and depth.
+        sub-segment penetration, normal and lateral forces, shear utilisation. Attrs: status
+        ("completed", "stopped", "tipped": physical outcomes), wall time, the specs, ski
+        sidecut radius and depth.
+
+    Raises
+    ------
+    DivergenceError
+        A numerical failure (module docstring); its ``partial`` holds the run so far.
     """
     sledge = sledge or Sledge()
     solver = solver or DynamicsSolver()
@@ -285,10 +314,11 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
             ended = "tipped", f"frame tilted > 45 deg at t = {ph.time:.2f} s"
         return ended
 
-    rec, status, message, run_wall = run_recorded(
+    rec, status, message, run_wall, failure = run_recorded(
         ph, lambda n: _Recorder(ph, n), scenario.duration, solver, progress, stop)
-    return _to_dataset(rec, ph, status, message, wall=_time.perf_counter() - wall0,
-                       run_wall=run_wall, settle_wall=settle_wall, snow=snow, contact=contact)
+    ds = _to_dataset(rec, ph, status, message, wall=_time.perf_counter() - wall0,
+                     run_wall=run_wall, settle_wall=settle_wall, snow=snow, contact=contact)
+    return result_or_raise(ds, failure)
 
 
 def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall, settle_wall,

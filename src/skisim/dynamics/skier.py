@@ -43,14 +43,21 @@ import xarray as xr
 from .. import __version__
 from ..control import program as prog
 from ..snow import laws
-from ..specs import Ski, Slope, Snow, SpecError
+from ..specs import GRAVITY, Ski, Slope, Snow, SpecError
 from ..specs.dynamics import ContactSettings, DynamicsSolver
 from ..specs.skier import EdgeProgram, SequenceScenario, Skier, default_skier_solver
 from . import engine
 from . import kernel as kn
-from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
+from .model import ModelLayout, _new_spec, _set_inertial, add_ski_chain
 from .physics import SkiPhysics
-from .simulate import STATUS_COMPLETED, kernel_fields, run_recorded, settle_at_rest, stopped
+from .simulate import (
+    STATUS_COMPLETED,
+    kernel_fields,
+    result_or_raise,
+    run_recorded,
+    settle_at_rest,
+    stopped,
+)
 
 __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
            "run_skier_case", "default_skier_solver", "mounting_xi", "STATUS_COMPLETED"]
@@ -225,17 +232,19 @@ _CONTACT = None
 _PROJECT = None
 _EVALUATE = None
 _TARGETS = None
+_GROOVE = None
 _STEP_FN = None
 
 
 def _make_step():
     import numba
 
-    global _CONTACT, _PROJECT, _EVALUATE, _TARGETS
+    global _CONTACT, _PROJECT, _EVALUATE, _TARGETS, _GROOVE
     _CONTACT = kn.get_numba_kernel()
     _PROJECT = kn.get_numba_projection()
     _EVALUATE = prog.compiled_evaluate()
     _TARGETS = prog.compiled_driving_targets()
+    _GROOVE = kn.get_groove_shear()
 
     @numba.njit(cache=False)
     def control_and_contact(t_next, qpos, qvel, eq_data, qfrc_applied, ctrl_index, program, state,
@@ -252,41 +261,8 @@ def _make_step():
             _CONTACT(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                      ski_start, params, xfrc, out, scratch)
             if leg_params[4] > 0.5:
-                # groove shear (option): the edge in the snow also resists inward motion,
-                # F = -sign(v_l) p* max(e_l, e_r) L min(1, |v_l| / v_r); added to the seed's
-                # one-sided law already applied by the kernel
-                pstar = params[kn.P_SHEAR]
-                v_r = params[kn.P_V_SHEAR]
-                for k in range(sub_int.shape[0]):
-                    dL = max(scratch[kn.S_DL, k], 0.0)
-                    dR = max(scratch[kn.S_DR, k], 0.0)
-                    deep = max(dL, dR)
-                    if deep <= 0.0:
-                        continue
-                    v_lat = scratch[kn.S_VLAT, k]
-                    ramp_r = min(1.0, max(0.0, v_lat / v_r))
-                    ramp_l = min(1.0, max(0.0, -v_lat / v_r))
-                    L = sub_float[k, 2]
-                    extra = -pstar * L * ((deep - dL) * ramp_r - (deep - dR) * ramp_l)
-                    if extra == 0.0:
-                        continue
-                    tx = scratch[kn.S_TX, k]
-                    ty = scratch[kn.S_TY, k]
-                    tn = math.sqrt(tx * tx + ty * ty)
-                    fx = extra * ty / tn
-                    fy = -extra * tx / tn
-                    b = sub_int[k, 0]
-                    ax = scratch[kn.S_PX, k] - xipos[b, 0]
-                    ay = scratch[kn.S_PY, k] - xipos[b, 1]
-                    az = scratch[kn.S_PZ, k] - xipos[b, 2]
-                    xfrc[b, 0] += fx
-                    xfrc[b, 1] += fy
-                    xfrc[b, 3] += -az * fy
-                    xfrc[b, 4] += az * fx
-                    xfrc[b, 5] += ax * fy - ay * fx
-                    scratch[kn.S_FLAT, k] += extra
-                    if params[kn.P_SKIP_DIAGNOSTICS] < 0.5:
-                        out[k, kn.O_LATERAL] += extra
+                # groove shear (option), on top of the seed's one-sided law of the kernel
+                _GROOVE(scratch, sub_int, sub_float, params, xipos, xfrc, out)
             # step sums of each ski's total lateral and normal force (the recorder averages
             # them over its interval: the shear ramp chatters from step to step)
             for i in range(ski_start.shape[0] - 1):
@@ -353,7 +329,7 @@ class SkierPhysics(SkiPhysics):
     def __init__(self, model: SkierModel, snow, contact, skier: Skier, program: EdgeProgram,
                  ski: Ski, first_turn: str, solver: DynamicsSolver):
         super().__init__(model.spec, model.layout, snow, contact, drag_area=skier.drag_area,
-                         kernel="numba", max_speed=solver.max_speed)
+                         kernel=solver.kernel, max_speed=solver.max_speed)
         self.skier_model = model
         self.skier = skier
         self.ski = ski
@@ -392,7 +368,7 @@ class SkierPhysics(SkiPhysics):
         for chain in model.layout.chains:
             self.twist_qadr.append(np.array([m.jnt_qposadr[jid(n)]
                                              for n in chain.torsion_joint_names]))
-        self._step_fn = get_step_function()
+        self._step_fn = get_step_function() if self._kernel is not None else None
         self.frozen = False
 
     # -------------------------------------------------------------- targets, stepping
@@ -424,7 +400,9 @@ class SkierPhysics(SkiPhysics):
                 self.dof_bodyid, d.cdof, self.spatial, self.snow is not None, self.force_sums)
 
     def _loop(self):
-        return super()._loop() if self.frozen else get_step_loop()
+        if self.frozen or self._kernel is None:
+            return super()._loop()
+        return get_step_loop()
 
     def _loop_args(self) -> tuple:
         if self.frozen:
@@ -435,6 +413,8 @@ class SkierPhysics(SkiPhysics):
         """``n`` steps: step1 -> compiled program + servo + snow -> step2."""
         if self.frozen:
             return super()._python_steps(n)
+        if self._kernel is None:
+            return self._reference_steps(n)
         m, d = self.model, self.data
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         f, args = self._step_fn, self._step_args()
@@ -445,6 +425,50 @@ class SkierPhysics(SkiPhysics):
             f(t + lead, *args)
             step2(m, d)
             t += dt
+
+    def _reference_steps(self, n: int):
+        """``n`` steps through the numpy reference (``dynamics.kernel = "numpy"``): step1 ->
+        the program and the driving targets (Python) -> the reference snow contact and groove
+        shear into ``xfrc_applied`` (MuJoCo projects them), the servo torque into
+        ``qfrc_applied`` -> step2. The check of the compiled step function."""
+        m, d = self.model, self.data
+        ci, st, lp = self.ctrl_index, self.state, self.leg_params
+        dt, lead = m.opt.timestep, self._lead()
+        t = d.time
+        for _ in range(n):
+            mujoco.mj_step1(m, d)
+            prog.evaluate_program(t + lead, d.qvel[ci[0]], d.qvel[ci[1]], d.qpos[ci[8]],
+                                  d.qvel[ci[2]], self.program_vec, st)
+            prog.driving_targets(st[prog.ST_LEFT], st[prog.ST_RIGHT], lp[0], lp[1], lp[2],
+                                 lp[3], self.targets)
+            m.eq_data[self.target_eq, 0] = self.targets
+            d.qfrc_applied[:] = 0.0
+            if self.snow is not None:
+                self._reference_contact()
+            d.qfrc_applied[ci[2]] += st[prog.ST_SERVO_TORQUE]
+            mujoco.mj_step2(m, d)
+            t += dt
+
+    def _reference_contact(self):
+        """The numpy reference kernel plus the groove shear (option) into ``xfrc_applied``,
+        the diagnostics into ``out``, the step's force sums."""
+        d = self.data
+        geometry = {}
+        xfrc, out = kn.contact_forces_reference(
+            d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid, self.sub_int,
+            self.sub_float, self.ski_start, self.params, geometry=geometry)
+        if self.leg_params[4] > 0.5:
+            kn.groove_shear_reference(geometry, self.sub_int, self.sub_float, self.params,
+                                      d.xipos, xfrc, out)
+        rows = np.unique(np.r_[self.sub_int[:, 0], [self.frame_id] if
+                               self.params[kn.P_DRAG_BODY] >= 0 else []]).astype(int)
+        d.xfrc_applied[rows] = xfrc[rows]
+        self.out[:] = out
+        for i in range(self.n_ski):
+            lo, hi = self.ski_start[i], self.ski_start[i + 1]
+            self.force_sums[i, 0] += out[lo:hi, kn.O_LATERAL].sum()
+            self.force_sums[i, 1] += out[lo:hi, kn.O_NORMAL].sum()
+        self.force_sums[0, 2] += 1.0
 
     # -------------------------------------------------------------- accessors
     def edge_angle(self) -> np.ndarray:
@@ -680,7 +704,14 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
         skier CoM and its velocity, yaw, roll, beta, turn index, the programmed and measured
         edge angles, the driving constraints' torques, the servo torque, the track of each
         ski's 10th segment, per sub-segment penetration and forces, bending and torsion hinge
-        angles. Attrs: status, wall times, ski and snow data, the specs.
+        angles. Attrs: status ("completed", "stopped", "fallen", "airborne": physical
+        outcomes), wall times, ski and snow data, the specs.
+
+    Raises
+    ------
+    DivergenceError
+        A numerical failure (:mod:`skisim.dynamics.simulate`); its ``partial`` holds the run
+        so far, marked failed.
     """
     slope = slope or Slope(math.radians(15.0))
     skier = skier or Skier()
@@ -708,10 +739,11 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
                                 f"{ph.time:.2f} s")
         return None
 
-    rec, status, message, run_wall = run_recorded(
+    rec, status, message, run_wall, failure = run_recorded(
         ph, lambda n: _Recorder(ph, n), scenario.duration, solver, progress, stop)
-    return _to_dataset(rec, ph, status, message, _time.perf_counter() - wall0, run_wall,
-                       settle_wall, snow, contact, skier, program, scenario, slope)
+    ds = _to_dataset(rec, ph, status, message, _time.perf_counter() - wall0, run_wall,
+                     settle_wall, snow, contact, skier, program, scenario, slope)
+    return result_or_raise(ds, failure)
 
 
 def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, contact, skier,
