@@ -4,9 +4,9 @@ import math
 
 from skisim.analysis.sequence import segment_turns, turn_metrics
 from skisim.data import ski_preset
-from skisim.dynamics.skier import default_skier_solver, simulate_sequence
+from skisim.dynamics.skier import simulate_sequence
 from skisim.specs import Snow
-from skisim.specs.skier import SequenceScenario
+from skisim.specs.skier import SequenceScenario, default_skier_solver
 
 
 def test_first_turn_radius_is_converged_at_the_default_time_step():

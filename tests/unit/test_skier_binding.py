@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from skisim.data import ski_preset
-from skisim.dynamics.skier import CARRIER_JOINTS, SkierPhysics, build_skier, default_skier_solver
+from skisim.dynamics.skier import CARRIER_JOINTS, SkierPhysics, build_skier
 from skisim.specs.dynamics import ContactSettings
-from skisim.specs.skier import EdgeProgram, Skier
+from skisim.specs.skier import EdgeProgram, Skier, default_skier_solver
 
 LOAD = 60.0            # N upward at the tail and at the tip segment: about 1 cm deflection
 SOLVER = default_skier_solver(timestep=5e-4)

@@ -1,4 +1,4 @@
-"""Config -> specs of the skier (the resolved dict the CLI hands to run_skier_case)."""
+"""Config -> specs of the skier (the resolved dict the command layer runs the skier from)."""
 
 import math
 

@@ -8,10 +8,10 @@ import pytest
 from skisim.analysis.sequence import segment_turns, sequence_summary, turn_metrics, turn_radius_fit
 from skisim.analysis.turn import howe_radius, howe_radius_of_depth_profile
 from skisim.data import ski_preset
-from skisim.dynamics.skier import default_skier_solver, simulate_sequence
+from skisim.dynamics.skier import simulate_sequence
 from skisim.specs import Snow
 from skisim.specs.dynamics import ContactSettings
-from skisim.specs.skier import EdgeProgram, SequenceScenario, Skier
+from skisim.specs.skier import EdgeProgram, SequenceScenario, Skier, default_skier_solver
 
 HARD_SNOW_SOLVER = default_skier_solver(timestep=2.0e-4)
 

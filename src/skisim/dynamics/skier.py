@@ -1,8 +1,7 @@
 """The seed-002 skier-ski system on MuJoCo and its sequence of turns.
 
 Public entry points: :func:`build_skier` (the ``MjSpec`` model), :func:`prepare_skier`
-(place, settle), :func:`simulate_sequence` (the run, an ``xarray.Dataset``) and
-:func:`run_skier_case` (a resolved config dict -> summary dict + Dataset).
+(place, settle) and :func:`simulate_sequence` (the run, an ``xarray.Dataset``).
 
 Kinematic tree (``docs/theory/skier.md``; world = slope frame, x down the fall line, z normal):
 
@@ -60,12 +59,16 @@ from .simulate import (
 )
 
 __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
-           "run_skier_case", "default_skier_solver", "mounting_xi", "STATUS_COMPLETED"]
+           "mounting_xi", "STATUS_COMPLETED"]
 
 SIDES = ("left", "right")
 CARRIER_JOINTS = ("skier_x", "skier_y", "skier_z", "skier_yaw", "skier_pitch", "skier_roll")
 FALL_ANGLE = math.radians(60.0)     # |skier axis from the snow normal - lean| > this: fallen
 AIRBORNE_TIME = 0.3                 # s: both skis off the snow longer than this ends the run
+# SkierPhysics.leg_params, what the compiled step reads of the Skier: CoM height h [m], stance
+# width w [m], leg extension (switch), the cap of 1 / cos(lean) [-], groove shear (switch);
+# a switch is stored as 1.0 (on) / 0.0 (off) in the float array and tested > 0.5
+LEG_COM_HEIGHT, LEG_STANCE_WIDTH, LEG_EXTENSION, LEG_MAX_FACTOR, LEG_GROOVE_SHEAR = range(5)
 
 
 def mounting_xi(ski: Ski, skier: Skier) -> float:
@@ -253,14 +256,15 @@ def _make_step():
                             body_parentid, dof_bodyid, cdof, spatial, use_snow, acc):
         _EVALUATE(t_next, qvel[ctrl_index[0]], qvel[ctrl_index[1]], qpos[ctrl_index[8]],
                   qvel[ctrl_index[2]], program, state)
-        _TARGETS(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[0], leg_params[1],
-                 leg_params[2], leg_params[3], tgt)
+        _TARGETS(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[LEG_COM_HEIGHT],
+                 leg_params[LEG_STANCE_WIDTH], leg_params[LEG_EXTENSION],
+                 leg_params[LEG_MAX_FACTOR], tgt)
         for j in range(5):
             eq_data[ctrl_index[3 + j], 0] = tgt[j]
         if use_snow:
             _CONTACT(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                      ski_start, params, xfrc, out, scratch)
-            if leg_params[4] > 0.5:
+            if leg_params[LEG_GROOVE_SHEAR] > 0.5:
                 # groove shear (option), on top of the seed's one-sided law of the kernel
                 _GROOVE(scratch, sub_int, sub_float, params, xipos, xfrc, out)
             # step sums of each ski's total lateral and normal force (the recorder averages
@@ -376,7 +380,7 @@ class SkierPhysics(SkiPhysics):
         """Set the driving constraints' targets for signed edge angles (left, right) [rad] and
         return them (roll, shank left, shank right, leg left, leg right)."""
         lp = self.leg_params
-        prog.driving_targets(left, right, lp[0], lp[1], lp[2], lp[3], self.targets)
+        prog.driving_targets(left, right, *lp[:LEG_GROOVE_SHEAR], self.targets)
         self.model.eq_data[self.target_eq, 0] = self.targets
         return self.targets.copy()
 
@@ -439,8 +443,8 @@ class SkierPhysics(SkiPhysics):
             mujoco.mj_step1(m, d)
             prog.evaluate_program(t + lead, d.qvel[ci[0]], d.qvel[ci[1]], d.qpos[ci[8]],
                                   d.qvel[ci[2]], self.program_vec, st)
-            prog.driving_targets(st[prog.ST_LEFT], st[prog.ST_RIGHT], lp[0], lp[1], lp[2],
-                                 lp[3], self.targets)
+            prog.driving_targets(st[prog.ST_LEFT], st[prog.ST_RIGHT], *lp[:LEG_GROOVE_SHEAR],
+                                 self.targets)
             m.eq_data[self.target_eq, 0] = self.targets
             d.qfrc_applied[:] = 0.0
             if self.snow is not None:
@@ -457,7 +461,7 @@ class SkierPhysics(SkiPhysics):
         xfrc, out = kn.contact_forces_reference(
             d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid, self.sub_int,
             self.sub_float, self.ski_start, self.params, geometry=geometry)
-        if self.leg_params[4] > 0.5:
+        if self.leg_params[LEG_GROOVE_SHEAR] > 0.5:
             kn.groove_shear_reference(geometry, self.sub_int, self.sub_float, self.params,
                                       d.xipos, xfrc, out)
         rows = np.unique(np.r_[self.sub_int[:, 0], [self.frame_id] if
@@ -648,8 +652,9 @@ class _Recorder:
         joints = np.r_[q[ph.carrier_qadr[5]], q[ph.shank_qadr]]
         now = np.zeros(5)
         lp = ph.leg_params
-        prog.driving_targets(*prog.program_angles_at(d.time, ph.program_vec, st), lp[0], lp[1],
-                             lp[2], lp[3], now)
+        prog.driving_targets(*prog.program_angles_at(d.time, ph.program_vec, st),
+                             *lp[:LEG_GROOVE_SHEAR],
+                             now)
         s["drive_error"][i] = np.abs(joints - now[:3]).max()
         ct = ph.constraint_torques()
         s["roll_torque"][i] = ct[0]
@@ -876,35 +881,3 @@ def _chain_order(chain):
     n = len(chain.body_names)
     b = chain.binding_segment
     return list(range(b + 1, n)) + list(range(b - 1, -1, -1))
-
-
-# ---------------------------------------------------------------------- config entry point
-def run_skier_case(cfg: dict, progress=None) -> tuple[dict, xr.Dataset]:
-    """Run one skier case from a resolved config dict (SI units) and summarise it.
-
-    Reads ``cfg["ski"]`` (a :class:`Ski` under ``"spec"``/``"ski"`` or a preset name), ``snow``,
-    ``slope``, ``skier``, ``program``, ``scenario``, ``solver``, ``contact`` (see
-    :func:`skisim.io.skier_config.specs_from_config`).
-
-    Returns
-    -------
-    (summary, dataset)
-        :func:`skisim.analysis.sequence.sequence_summary` of the run and the Dataset.
-    """
-    from ..analysis.sequence import sequence_summary
-    from ..io.skier_config import specs_from_config
-
-    specs = specs_from_config(cfg)
-    ds = simulate_sequence(progress=progress, **specs)
-    return sequence_summary(ds), ds
-
-
-def skier_mjcf(cfg: dict) -> str:
-    """MJCF text of the configured skier-ski system (``skisim model --mjcf``), as built, before
-    the start pose is set."""
-    from ..io.skier_config import specs_from_config
-
-    s = specs_from_config(cfg)
-    model = build_skier(s["ski"], s["skier"], s["slope"].inclination, s["solver"], s["contact"])
-    model.spec.compile()
-    return model.spec.to_xml()
