@@ -321,6 +321,19 @@ def simulate_turn(scenario: TurnScenario, ski: Ski, snow: Snow, slope: Slope,
     return result_or_raise(ds, failure)
 
 
+def run_attrs(ph, snow, contact) -> dict:
+    """The Dataset attributes every dynamics run carries: snow strength and hardness, the
+    moving mass, time step and discretisation."""
+    return {
+        "shear_strength_pa": snow.shear_strength if snow is not None else float("nan"),
+        "hardness_n_m3": snow.hardness if snow is not None else float("nan"),
+        "total_mass_kg": ph.total_mass(),
+        "timestep_s": float(ph.model.opt.timestep),
+        "segments": ph.solver.segments,
+        "sub_segments": contact.sub_segments,
+    }
+
+
 def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall, settle_wall,
                 snow, contact) -> xr.Dataset:
     n = rec.n
@@ -387,12 +400,7 @@ def _to_dataset(rec: _Recorder, ph: SkiPhysics, status, message, wall, run_wall,
         "sidecut_depth_m": ph.ski.sidecut_depth,
         "tail_contact_xi_m": ph.ski.tail_contact_xi,
         "shovel_contact_xi_m": ph.ski.shovel_contact_xi,
-        "shear_strength_pa": snow.shear_strength if snow is not None else float("nan"),
-        "hardness_n_m3": snow.hardness if snow is not None else float("nan"),
-        "total_mass_kg": ph.total_mass(),
-        "timestep_s": float(ph.model.opt.timestep),
-        "segments": ph.solver.segments,
-        "sub_segments": contact.sub_segments,
+        **run_attrs(ph, snow, contact),
         "ski_name": ph.ski.name,
         "ski_length_m": ph.ski.length,
         "sledge": repr(asdict(ph.sledge)),

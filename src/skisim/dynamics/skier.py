@@ -33,13 +33,12 @@ from __future__ import annotations
 
 import math
 import time as _time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 import xarray as xr
 
-from .. import __version__
 from ..control import program as prog
 from ..snow import laws
 from ..specs import GRAVITY, Ski, Slope, Snow, SpecError
@@ -51,12 +50,12 @@ from .model import ModelLayout, _new_spec, _set_inertial, add_ski_chain
 from .physics import SkiPhysics
 from .simulate import (
     STATUS_COMPLETED,
-    kernel_fields,
     result_or_raise,
     run_recorded,
     settle_at_rest,
     stopped,
 )
+from .skier_record import SkierRecorder, skier_dataset
 
 __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
            "mounting_xi", "STATUS_COMPLETED"]
@@ -474,6 +473,14 @@ class SkierPhysics(SkiPhysics):
             self.force_sums[i, 1] += out[lo:hi, kn.O_NORMAL].sum()
         self.force_sums[0, 2] += 1.0
 
+    def programmed_targets(self, t: float) -> np.ndarray:
+        """Joint targets of the driving constraints (roll, shank left, right [rad], leg left,
+        right [m]) for the programmed edge angles at time ``t`` [s]."""
+        now = np.zeros(5)
+        prog.driving_targets(*prog.program_angles_at(t, self.program_vec, self.state),
+                             *self.leg_params[:LEG_GROOVE_SHEAR], now)
+        return now
+
     # -------------------------------------------------------------- accessors
     def edge_angle(self) -> np.ndarray:
         """Edge angle of each ski (left, right) at its mounting segment, + = right edge down
@@ -606,81 +613,6 @@ def launch_skier(ph: SkierPhysics, v0: float, start_yaw_rate: bool = True):
     mujoco.mj_forward(m, d)
 
 
-# ---------------------------------------------------------------------- recording
-_SCALARS = ("time", "x", "y", "z", "vx", "vy", "vz", "com_x", "com_y", "com_z", "yaw",
-            "yaw_rate", "pitch", "roll", "leg", "beta", "turn", "direction", "phase",
-            "servo_torque", "target_yaw_rate", "roll_torque", "drive_error")
-_PER_SKI = ("edge_angle", "edge_target", "track_x", "track_y", "shank_torque", "leg_force",
-            "lateral_mean", "normal_mean",
-            "normal_total", "lateral_total")
-
-
-class _Recorder:
-    def __init__(self, ph: SkierPhysics, n_max: int):
-        self.ph = ph
-        self.n = 0
-        self.s = {k: np.zeros(n_max) for k in _SCALARS}
-        self.k = {k: np.zeros((n_max, 2)) for k in _PER_SKI}
-        nj = len(ph.bend_qadr[0])
-        # the kernel's per-sub-segment outputs, one copy per record (split in fields())
-        self.raw = np.zeros((n_max,) + ph.out.shape, dtype=np.float32)
-        self.bend = np.zeros((n_max, 2, nj), dtype=np.float32)
-        self.twist = np.zeros((n_max, 2, len(ph.twist_qadr[0])), dtype=np.float32)
-
-    def record(self):
-        ph, i = self.ph, self.n
-        d = ph.data
-        s, k = self.s, self.k
-        q = d.qpos
-        s["time"][i] = d.time
-        pos = d.xipos[ph.skier_id]
-        s["x"][i], s["y"][i], s["z"][i] = pos
-        s["vx"][i], s["vy"][i], s["vz"][i] = ph.frame_velocity()
-        s["com_x"][i], s["com_y"][i], s["com_z"][i] = ph.system_com()
-        s["yaw"][i] = q[ph.carrier_qadr[3]]
-        s["yaw_rate"][i] = ph.yaw_rate()
-        s["pitch"][i] = q[ph.carrier_qadr[4]]
-        s["roll"][i] = q[ph.carrier_qadr[5]]
-        s["leg"][i] = q[ph.leg_qadr].mean()
-        st = ph.state
-        s["beta"][i] = st[prog.ST_BETA]
-        s["turn"][i] = st[prog.ST_TURN]
-        s["direction"][i] = st[prog.ST_DIRECTION]
-        s["phase"][i] = st[prog.ST_PHASE]
-        s["servo_torque"][i] = st[prog.ST_SERVO_TORQUE]
-        s["target_yaw_rate"][i] = st[prog.ST_TARGET_YAW_RATE]
-        joints = np.r_[q[ph.carrier_qadr[5]], q[ph.shank_qadr]]
-        now = np.zeros(5)
-        lp = ph.leg_params
-        prog.driving_targets(*prog.program_angles_at(d.time, ph.program_vec, st),
-                             *lp[:LEG_GROOVE_SHEAR],
-                             now)
-        s["drive_error"][i] = np.abs(joints - now[:3]).max()
-        ct = ph.constraint_torques()
-        s["roll_torque"][i] = ct[0]
-        k["leg_force"][i] = ct[3:5]
-        k["shank_torque"][i] = ct[1:3]
-        k["edge_angle"][i] = ph.edge_angle()
-        k["edge_target"][i] = (st[prog.ST_LEFT], st[prog.ST_RIGHT])
-        tp = ph.track_point()
-        k["track_x"][i] = tp[:, 0]
-        k["track_y"][i] = tp[:, 1]
-        self.raw[i] = ph.out
-        k["normal_total"][i] = ph.normal_force().sum(axis=1)
-        k["lateral_total"][i] = ph.lateral_force().sum(axis=1)
-        sums = ph.force_sums
-        steps = sums[0, 2]
-        k["lateral_mean"][i] = sums[:, 0] / steps if steps else k["lateral_total"][i]
-        k["normal_mean"][i] = sums[:, 1] / steps if steps else k["normal_total"][i]
-        sums[:] = 0.0
-        self.bend[i] = ph.bend_deflection()
-        self.twist[i] = ph.twist()
-        self.n += 1
-
-    def fields(self) -> dict:
-        return kernel_fields(self.raw[: self.n], self.ph.n_ski)
-
-
 def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
                       skier: Skier | None = None, program: EdgeProgram | None = None,
                       scenario: SequenceScenario | None = None,
@@ -745,139 +677,7 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
         return None
 
     rec, status, message, run_wall, failure = run_recorded(
-        ph, lambda n: _Recorder(ph, n), scenario.duration, solver, progress, stop)
-    ds = _to_dataset(rec, ph, status, message, _time.perf_counter() - wall0, run_wall,
+        ph, lambda n: SkierRecorder(ph, n), scenario.duration, solver, progress, stop)
+    ds = skier_dataset(rec, ph, status, message, _time.perf_counter() - wall0, run_wall,
                      settle_wall, snow, contact, skier, program, scenario, slope)
     return result_or_raise(ds, failure)
-
-
-def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, contact, skier,
-                program, scenario, slope) -> xr.Dataset:
-    n = rec.n
-    s, k, f = rec.s, rec.k, rec.fields()
-
-    def var(data, dims, units, long_name):
-        return xr.Variable(dims, data, {"units": units, "long_name": long_name})
-
-    T, TS, TSX = ("time",), ("time", "ski"), ("time", "ski", "xi")
-    meta = {
-        "x": ("m", "skier CoM, down the fall line"),
-        "y": ("m", "skier CoM, across the slope"),
-        "z": ("m", "skier CoM, height above the snow plane"),
-        "vx": ("m/s", "skier CoM velocity down the fall line"),
-        "vy": ("m/s", "skier CoM velocity across the slope"),
-        "vz": ("m/s", "skier CoM velocity normal to the snow"),
-        "com_x": ("m", "CoM of the whole skier-ski system, down the fall line"),
-        "com_y": ("m", "CoM of the whole skier-ski system, across the slope"),
-        "com_z": ("m", "CoM of the whole skier-ski system, height"),
-        "yaw": ("rad", "angle of the skis' long axis from the fall line"),
-        "yaw_rate": ("rad/s", "yaw rate about the snow normal"),
-        "pitch": ("rad", "pitch of the skier-ski system (nose down +)"),
-        "roll": ("rad", "roll hinge angle (= the mean programmed edge angle)"),
-        "leg": ("m", "mean leg extension beyond the standing height"),
-        "beta": ("rad", "traverse angle of the current program turn"),
-        "turn": ("1", "program turn index (0 = first turn)"),
-        "direction": ("1", "program turn direction (+1 left, -1 right)"),
-        "phase": ("1", "program phase (0 carving, 1 edge change)"),
-        "servo_torque": ("N m", "yaw servo torque about the snow normal"),
-        "target_yaw_rate": ("rad/s", "yaw rate the servo steers to"),
-        "roll_torque": ("N m", "torque of the roll driving constraint"),
-        "drive_error": ("rad", "largest deviation of the roll and shank hinges from the "
-                        "program's targets at the same time"),
-    }
-    data_vars = {name: var(s[name][:n], T, *meta[name]) for name in meta}
-    data_vars["speed"] = var(np.hypot(np.hypot(s["vx"][:n], s["vy"][:n]), s["vz"][:n]), T,
-                             "m/s", "skier CoM speed")
-    per_ski = {
-        "edge_angle": ("rad", "edge angle at the mounting segment (+ = right edge down)"),
-        "edge_target": ("rad", "programmed edge angle (+ = right edge down)"),
-        "track_x": ("m", "10th segment centre (base), down the fall line"),
-        "track_y": ("m", "10th segment centre (base), across the slope"),
-        "shank_torque": ("N m", "torque of the shank driving constraint"),
-        "leg_force": ("N", "force of the leg-length driving constraint (+ = pushing the ski "
-                      "away from the CoM)"),
-        "normal_total": ("N", "total penetration force of the ski"),
-        "lateral_total": ("N", "total shear force of the ski, + = rightward of the edge"),
-        "lateral_mean": ("N", "total shear force of the ski, mean over the steps of the "
-                         "record interval"),
-        "normal_mean": ("N", "total penetration force of the ski, mean over the steps of the "
-                        "record interval"),
-    }
-    for name, (u, ln) in per_ski.items():
-        data_vars[name] = var(k[name][:n], TS, u, ln)
-    per_sub = {
-        "penetration": ("m", "edge penetration normal to the snow"),
-        "normal_force": ("N", "penetration force of the sub-segment, normal to the snow"),
-        "lateral_force": ("N", "shear force of the sub-segment in the snow plane, + = rightward"),
-        "shear_utilisation": ("1", "shear force / p* e L (1 = at the shear limit)"),
-        "local_edge_angle": ("rad", "edge angle of the running surface at the sub-segment"),
-    }
-    for name, (u, ln) in per_sub.items():
-        data_vars[name] = var(f[name], TSX, u, ln)
-    data_vars["bend_angle"] = var(rec.bend[:n], ("time", "ski", "joint"), "rad",
-                                  "bending of the segment ahead relative to the one behind, "
-                                  "minus the unloaded shape")
-    data_vars["twist_angle"] = var(rec.twist[:n], ("time", "ski", "joint"), "rad",
-                                   "twist of the segment ahead relative to the one behind")
-    chain = ph.layout.chains[0]
-    joint_xi = np.array([chain.bounds[i] if i > chain.binding_segment else chain.bounds[i + 1]
-                         for i in _chain_order(chain)])
-    order = np.argsort(joint_xi)
-    # add_ski_chain measures a rear hinge as the rear segment relative to the one ahead of
-    # it: flip those so that every angle is (segment ahead) - (segment behind), one sign
-    # convention for the curvature and the twist along the whole ski
-    sign = np.array([1.0 if i > chain.binding_segment else -1.0 for i in _chain_order(chain)])
-    for name in ("bend_angle", "twist_angle"):
-        values = data_vars[name].values * sign
-        data_vars[name] = xr.Variable(data_vars[name].dims, values[:, :, order],
-                                      data_vars[name].attrs)
-    ref = np.array([np.asarray(r) for r in ph.bend_ref]) * sign
-    data_vars["bend_reference"] = var(ref[:, order], ("ski", "joint"), "rad",
-                                      "bending hinge angle of the unloaded ski (camber, shovel)")
-    ds = xr.Dataset(data_vars, coords={
-        "time": var(s["time"][:n], T, "s", "time after the launch"),
-        "ski": ("ski", list(SIDES)),
-        "xi": var(ph.xi, ("xi",), "m", "station along the ski from the tail"),
-        "sub_segment_length": var(ph.sub_length, ("xi",), "m", "sub-segment length"),
-        "joint_xi": var(joint_xi[order], ("joint",), "m", "station of the segment joint"),
-    })
-    ski = ph.ski
-    ds.attrs.update({
-        "skisim_version": __version__,
-        "model": "skier (seed 002)",
-        "status": status,
-        "status_message": message,
-        "wall_time_s": wall,
-        "run_wall_time_s": run_wall,
-        "settle_wall_time_s": settle_wall,
-        "simulated_s": float(s["time"][n - 1]) if n else 0.0,
-        "slope_inclination_rad": slope.inclination,
-        "sidecut_radius_m": ski.sidecut_radius,
-        "sidecut_depth_m": ski.sidecut_depth,
-        "tail_contact_xi_m": ski.tail_contact_xi,
-        "shovel_contact_xi_m": ski.shovel_contact_xi,
-        "mounting_xi_m": ph.skier_model.mount_xi,
-        "ski_length_m": ski.length,
-        "shear_strength_pa": snow.shear_strength if snow is not None else float("nan"),
-        "hardness_n_m3": snow.hardness if snow is not None else float("nan"),
-        "mu0": snow.mu0 if snow is not None else float("nan"),
-        "mu1": snow.mu1 if snow is not None else float("nan"),
-        "total_mass_kg": ph.total_mass(),
-        "timestep_s": float(ph.model.opt.timestep),
-        "segments": ph.solver.segments,
-        "sub_segments": contact.sub_segments,
-        "ski_name": ski.name,
-        "first_turn": scenario.first_turn,
-        "skier": repr(asdict(skier)),
-        "program": repr(asdict(program)),
-        "scenario": repr(asdict(scenario)),
-        "contact": repr(asdict(contact)),
-    })
-    return ds
-
-
-def _chain_order(chain):
-    """Segment indices in the order add_ski_chain created their joints."""
-    n = len(chain.body_names)
-    b = chain.binding_segment
-    return list(range(b + 1, n)) + list(range(b - 1, -1, -1))
