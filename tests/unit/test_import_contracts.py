@@ -1,10 +1,10 @@
 """The layering of skisim: the import-linter contracts of pyproject.toml, and what the cheap
 entry points import.
 
-``lint-imports`` reads every import, function-level ones included. Imports that break a contract
-today in files that other work is rewriting are listed in :data:`KNOWN_BREAKS`: while only those
-break it, the test is an expected failure naming them; any other break fails it. Delete an entry
-when its import is gone (a contract kept with entries left fails, so the list cannot go stale).
+``lint-imports`` reads every import, function-level ones included. Every contract is kept today;
+an import that has to break one for a while would be listed in :data:`KNOWN_BREAKS` (the test is
+then an expected failure naming it; any other break fails it, and an entry whose import is gone
+fails too, so the list cannot go stale).
 """
 
 import os
@@ -20,15 +20,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 
 #: "importer -> imported" edges that break a contract today, and why they are still there.
-KNOWN_BREAKS = {
-    "skisim.dynamics.skier -> skisim.io.skier_config":
-        "run_skier_case/skier_mjcf in dynamics/skier.py (their bodies moved to skisim.cases; the "
-        "dynamics rework deletes them)",
-    "skisim.dynamics.simulate -> tqdm":
-        "the dynamics' own progress bar (_progress_bar; the commands pass a callback instead)",
-    "skisim.studies.runner -> tqdm":
-        "the study runner's progress bar",
-}
+KNOWN_BREAKS: dict[str, str] = {}
 
 _EDGE = re.compile(r"(skisim[\w.]*|\w[\w.]*)\s+->\s+([\w.]+)")
 

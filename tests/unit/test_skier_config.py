@@ -44,15 +44,18 @@ def test_skier_turn_case_returns_the_issue_4_json_keys():
     import json
 
     summary, ds = run_turn(_cfg(scenario__duration=0.4))
-    for key in ("turns", "turn_count", "fall_line_distance_m", "penetration_range_m",
-                "simulated_s", "wall_time_s", "status"):
+    for key in ("turns", "turn_count", "incomplete_turns", "fall_line_distance_m",
+                "penetration_range_m", "simulated_s", "wall_time_s", "status"):
         assert key in summary
-    assert summary["status"] == "completed"
+    assert summary["status"] == "completed" and ds.attrs["failed"] == 0
     assert summary["simulated_s"] == pytest.approx(0.4, abs=0.011)
-    turn = summary["turns"][0]
-    for key in ("mean_radius_m", "max_deviation_m", "beta_range_deg", "speed_start_m_s",
-                "speed_end_m_s"):
-        assert key in turn
+    # 0.4 s is the start of the first turn: no complete turn, no radius; the cut-short turn is
+    # listed as incomplete, without any turn measure
+    assert summary["turns"] == [] and summary["turn_count"] == 0
+    (cut,) = summary["incomplete_turns"]
+    assert cut["index"] == 1 and cut["direction"] == "left"
+    assert set(cut) == {"index", "direction", "t_start_s", "t_end_s", "beta_reached_deg"}
+    assert math.isnan(summary["turn_1_mean_radius_m"])
     json.dumps(summary, default=float)                       # serialisable for --json
     for name, var in ds.data_vars.items():
         assert "units" in var.attrs and "long_name" in var.attrs, name

@@ -87,7 +87,7 @@ def run(args) -> int:
     try:
         result = run_study(study, out, workers=args.workers, scheduler=args.scheduler,
                            overrides=tuple(args.overrides or ()), batch_size=args.batch_size,
-                           progress=not args.no_progress and not args.json,
+                           progress=None if args.no_progress or args.json else tqdm_bar,
                            retry_failed=args.retry_failed, fields=args.fields)
     except StudyInterrupted as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -100,3 +100,12 @@ def run(args) -> int:
     else:
         print_summary(result)
     return 0
+
+
+def tqdm_bar(total: int, initial: int, name: str):
+    """The study's progress bar on stderr (cases done, failures, ETA)."""
+    from tqdm.auto import tqdm
+
+    tqdm.monitor_interval = 0  # no monitor thread: worker processes are forked after this
+    return tqdm(total=total, initial=initial, desc=name, unit="case", dynamic_ncols=True,
+                smoothing=0.1)

@@ -19,7 +19,6 @@ _LAZY = {
     "DivergenceError": "skisim.dynamics.physics",
     "build_sledge": "skisim.dynamics.model",
     "build_clamped_ski": "skisim.dynamics.model",
-    "demo_ski": "skisim.dynamics.model",
 }
 
 __all__ = list(_LAZY)

@@ -1,15 +1,14 @@
 """The seed-002 skier-ski system on MuJoCo and its sequence of turns.
 
 Public entry points: :func:`build_skier` (the ``MjSpec`` model), :func:`prepare_skier`
-(place, settle), :func:`simulate_sequence` (the run, an ``xarray.Dataset``) and
-:func:`run_skier_case` (a resolved config dict -> summary dict + Dataset).
+(place, settle) and :func:`simulate_sequence` (the run, an ``xarray.Dataset``).
 
 Kinematic tree (``docs/theory/skier.md``; world = slope frame, x down the fall line, z normal):
 
 ``skier``  the rigid skier body (mass, inertia). Joints at its CoM, in this order: slides along
     x, y, z, then hinges yaw (about the snow normal), pitch (about the yawed transverse axis)
     and roll (about the skis' long axis). The roll hinge is a driving constraint: a joint
-    equality whose ``eq_data`` is set to minus the mean programmed edge angle each step (the
+    equality whose ``eq_data`` is set to the mean programmed edge angle each step (the
     skier leans about the CoM, carving without angulation, chi = mean edge angle + 90 deg).
 ``shank_left/right``  weightless shanks with boot soles, each on a slide along the skier's
     axis (leg length) and a hinge about the ski's long axis at the boot sole (the ankle's
@@ -34,31 +33,41 @@ from __future__ import annotations
 
 import math
 import time as _time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 import xarray as xr
 
-from .. import __version__
 from ..control import program as prog
 from ..snow import laws
-from ..specs import Ski, Slope, Snow, SpecError
+from ..specs import GRAVITY, Ski, Slope, Snow, SpecError
 from ..specs.dynamics import ContactSettings, DynamicsSolver
 from ..specs.skier import EdgeProgram, SequenceScenario, Skier, default_skier_solver
 from . import engine
 from . import kernel as kn
-from .model import GRAVITY, ModelLayout, _new_spec, _set_inertial, add_ski_chain
+from .model import ModelLayout, _new_spec, _set_inertial, add_ski_chain
 from .physics import SkiPhysics
-from .simulate import STATUS_COMPLETED, kernel_fields, run_recorded, settle_at_rest, stopped
+from .simulate import (
+    STATUS_COMPLETED,
+    result_or_raise,
+    run_recorded,
+    settle_at_rest,
+    stopped,
+)
+from .skier_record import SkierRecorder, skier_dataset
 
 __all__ = ["SkierModel", "build_skier", "prepare_skier", "launch_skier", "simulate_sequence",
-           "run_skier_case", "default_skier_solver", "mounting_xi", "STATUS_COMPLETED"]
+           "mounting_xi", "STATUS_COMPLETED"]
 
 SIDES = ("left", "right")
 CARRIER_JOINTS = ("skier_x", "skier_y", "skier_z", "skier_yaw", "skier_pitch", "skier_roll")
 FALL_ANGLE = math.radians(60.0)     # |skier axis from the snow normal - lean| > this: fallen
 AIRBORNE_TIME = 0.3                 # s: both skis off the snow longer than this ends the run
+# SkierPhysics.leg_params, what the compiled step reads of the Skier: CoM height h [m], stance
+# width w [m], leg extension (switch), the cap of 1 / cos(lean) [-], groove shear (switch);
+# a switch is stored as 1.0 (on) / 0.0 (off) in the float array and tested > 0.5
+LEG_COM_HEIGHT, LEG_STANCE_WIDTH, LEG_EXTENSION, LEG_MAX_FACTOR, LEG_GROOVE_SHEAR = range(5)
 
 
 def mounting_xi(ski: Ski, skier: Skier) -> float:
@@ -225,17 +234,19 @@ _CONTACT = None
 _PROJECT = None
 _EVALUATE = None
 _TARGETS = None
+_GROOVE = None
 _STEP_FN = None
 
 
 def _make_step():
     import numba
 
-    global _CONTACT, _PROJECT, _EVALUATE, _TARGETS
+    global _CONTACT, _PROJECT, _EVALUATE, _TARGETS, _GROOVE
     _CONTACT = kn.get_numba_kernel()
     _PROJECT = kn.get_numba_projection()
     _EVALUATE = prog.compiled_evaluate()
     _TARGETS = prog.compiled_driving_targets()
+    _GROOVE = kn.get_groove_shear()
 
     @numba.njit(cache=False)
     def control_and_contact(t_next, qpos, qvel, eq_data, qfrc_applied, ctrl_index, program, state,
@@ -244,49 +255,17 @@ def _make_step():
                             body_parentid, dof_bodyid, cdof, spatial, use_snow, acc):
         _EVALUATE(t_next, qvel[ctrl_index[0]], qvel[ctrl_index[1]], qpos[ctrl_index[8]],
                   qvel[ctrl_index[2]], program, state)
-        _TARGETS(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[0], leg_params[1],
-                 leg_params[2], leg_params[3], tgt)
+        _TARGETS(state[prog.ST_LEFT], state[prog.ST_RIGHT], leg_params[LEG_COM_HEIGHT],
+                 leg_params[LEG_STANCE_WIDTH], leg_params[LEG_EXTENSION],
+                 leg_params[LEG_MAX_FACTOR], tgt)
         for j in range(5):
             eq_data[ctrl_index[3 + j], 0] = tgt[j]
         if use_snow:
             _CONTACT(xpos, xmat, xipos, cvel, subtree_com, body_rootid, sub_int, sub_float,
                      ski_start, params, xfrc, out, scratch)
-            if leg_params[4] > 0.5:
-                # groove shear (option): the edge in the snow also resists inward motion,
-                # F = -sign(v_l) p* max(e_l, e_r) L min(1, |v_l| / v_r); added to the seed's
-                # one-sided law already applied by the kernel
-                pstar = params[kn.P_SHEAR]
-                v_r = params[kn.P_V_SHEAR]
-                for k in range(sub_int.shape[0]):
-                    dL = max(scratch[kn.S_DL, k], 0.0)
-                    dR = max(scratch[kn.S_DR, k], 0.0)
-                    deep = max(dL, dR)
-                    if deep <= 0.0:
-                        continue
-                    v_lat = scratch[kn.S_VLAT, k]
-                    ramp_r = min(1.0, max(0.0, v_lat / v_r))
-                    ramp_l = min(1.0, max(0.0, -v_lat / v_r))
-                    L = sub_float[k, 2]
-                    extra = -pstar * L * ((deep - dL) * ramp_r - (deep - dR) * ramp_l)
-                    if extra == 0.0:
-                        continue
-                    tx = scratch[kn.S_TX, k]
-                    ty = scratch[kn.S_TY, k]
-                    tn = math.sqrt(tx * tx + ty * ty)
-                    fx = extra * ty / tn
-                    fy = -extra * tx / tn
-                    b = sub_int[k, 0]
-                    ax = scratch[kn.S_PX, k] - xipos[b, 0]
-                    ay = scratch[kn.S_PY, k] - xipos[b, 1]
-                    az = scratch[kn.S_PZ, k] - xipos[b, 2]
-                    xfrc[b, 0] += fx
-                    xfrc[b, 1] += fy
-                    xfrc[b, 3] += -az * fy
-                    xfrc[b, 4] += az * fx
-                    xfrc[b, 5] += ax * fy - ay * fx
-                    scratch[kn.S_FLAT, k] += extra
-                    if params[kn.P_SKIP_DIAGNOSTICS] < 0.5:
-                        out[k, kn.O_LATERAL] += extra
+            if leg_params[LEG_GROOVE_SHEAR] > 0.5:
+                # groove shear (option), on top of the seed's one-sided law of the kernel
+                _GROOVE(scratch, sub_int, sub_float, params, xipos, xfrc, out)
             # step sums of each ski's total lateral and normal force (the recorder averages
             # them over its interval: the shear ramp chatters from step to step)
             for i in range(ski_start.shape[0] - 1):
@@ -353,7 +332,7 @@ class SkierPhysics(SkiPhysics):
     def __init__(self, model: SkierModel, snow, contact, skier: Skier, program: EdgeProgram,
                  ski: Ski, first_turn: str, solver: DynamicsSolver):
         super().__init__(model.spec, model.layout, snow, contact, drag_area=skier.drag_area,
-                         kernel="numba", max_speed=solver.max_speed)
+                         kernel=solver.kernel, max_speed=solver.max_speed)
         self.skier_model = model
         self.skier = skier
         self.ski = ski
@@ -392,7 +371,7 @@ class SkierPhysics(SkiPhysics):
         for chain in model.layout.chains:
             self.twist_qadr.append(np.array([m.jnt_qposadr[jid(n)]
                                              for n in chain.torsion_joint_names]))
-        self._step_fn = get_step_function()
+        self._step_fn = get_step_function() if self._kernel is not None else None
         self.frozen = False
 
     # -------------------------------------------------------------- targets, stepping
@@ -400,7 +379,7 @@ class SkierPhysics(SkiPhysics):
         """Set the driving constraints' targets for signed edge angles (left, right) [rad] and
         return them (roll, shank left, shank right, leg left, leg right)."""
         lp = self.leg_params
-        prog.driving_targets(left, right, lp[0], lp[1], lp[2], lp[3], self.targets)
+        prog.driving_targets(left, right, *lp[:LEG_GROOVE_SHEAR], self.targets)
         self.model.eq_data[self.target_eq, 0] = self.targets
         return self.targets.copy()
 
@@ -424,7 +403,9 @@ class SkierPhysics(SkiPhysics):
                 self.dof_bodyid, d.cdof, self.spatial, self.snow is not None, self.force_sums)
 
     def _loop(self):
-        return super()._loop() if self.frozen else get_step_loop()
+        if self.frozen or self._kernel is None:
+            return super()._loop()
+        return get_step_loop()
 
     def _loop_args(self) -> tuple:
         if self.frozen:
@@ -435,6 +416,8 @@ class SkierPhysics(SkiPhysics):
         """``n`` steps: step1 -> compiled program + servo + snow -> step2."""
         if self.frozen:
             return super()._python_steps(n)
+        if self._kernel is None:
+            return self._reference_steps(n)
         m, d = self.model, self.data
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         f, args = self._step_fn, self._step_args()
@@ -446,12 +429,64 @@ class SkierPhysics(SkiPhysics):
             step2(m, d)
             t += dt
 
+    def _reference_steps(self, n: int):
+        """``n`` steps through the numpy reference (``dynamics.kernel = "numpy"``): step1 ->
+        the program and the driving targets (Python) -> the reference snow contact and groove
+        shear into ``xfrc_applied`` (MuJoCo projects them), the servo torque into
+        ``qfrc_applied`` -> step2. The check of the compiled step function."""
+        m, d = self.model, self.data
+        ci, st, lp = self.ctrl_index, self.state, self.leg_params
+        dt, lead = m.opt.timestep, self._lead()
+        t = d.time
+        for _ in range(n):
+            mujoco.mj_step1(m, d)
+            prog.evaluate_program(t + lead, d.qvel[ci[0]], d.qvel[ci[1]], d.qpos[ci[8]],
+                                  d.qvel[ci[2]], self.program_vec, st)
+            prog.driving_targets(st[prog.ST_LEFT], st[prog.ST_RIGHT], *lp[:LEG_GROOVE_SHEAR],
+                                 self.targets)
+            m.eq_data[self.target_eq, 0] = self.targets
+            d.qfrc_applied[:] = 0.0
+            if self.snow is not None:
+                self._reference_contact()
+            d.qfrc_applied[ci[2]] += st[prog.ST_SERVO_TORQUE]
+            mujoco.mj_step2(m, d)
+            t += dt
+
+    def _reference_contact(self):
+        """The numpy reference kernel plus the groove shear (option) into ``xfrc_applied``,
+        the diagnostics into ``out``, the step's force sums."""
+        d = self.data
+        geometry = {}
+        xfrc, out = kn.contact_forces_reference(
+            d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, self.body_rootid, self.sub_int,
+            self.sub_float, self.ski_start, self.params, geometry=geometry)
+        if self.leg_params[LEG_GROOVE_SHEAR] > 0.5:
+            kn.groove_shear_reference(geometry, self.sub_int, self.sub_float, self.params,
+                                      d.xipos, xfrc, out)
+        rows = np.unique(np.r_[self.sub_int[:, 0], [self.frame_id] if
+                               self.params[kn.P_DRAG_BODY] >= 0 else []]).astype(int)
+        d.xfrc_applied[rows] = xfrc[rows]
+        self.out[:] = out
+        for i in range(self.n_ski):
+            lo, hi = self.ski_start[i], self.ski_start[i + 1]
+            self.force_sums[i, 0] += out[lo:hi, kn.O_LATERAL].sum()
+            self.force_sums[i, 1] += out[lo:hi, kn.O_NORMAL].sum()
+        self.force_sums[0, 2] += 1.0
+
+    def programmed_targets(self, t: float) -> np.ndarray:
+        """Joint targets of the driving constraints (roll, shank left, right [rad], leg left,
+        right [m]) for the programmed edge angles at time ``t`` [s]."""
+        now = np.zeros(5)
+        prog.driving_targets(*prog.program_angles_at(t, self.program_vec, self.state),
+                             *self.leg_params[:LEG_GROOVE_SHEAR], now)
+        return now
+
     # -------------------------------------------------------------- accessors
     def edge_angle(self) -> np.ndarray:
-        """Edge angle of each ski (left, right) at its mounting segment, + = left edge down.
-        [rad]"""
+        """Edge angle of each ski (left, right) at its mounting segment, + = right edge down
+        (the toolkit's sign, :meth:`SkiPhysics.edge_angle`). [rad]"""
         y_z = self.data.xmat[self.mount_body, 7]
-        return np.arcsin(np.clip(-y_z, -1.0, 1.0))
+        return np.arcsin(np.clip(y_z, -1.0, 1.0))
 
     def frame_velocity(self) -> np.ndarray:
         """Velocity of the skier body's CoM (the carrier's slides). [m/s]"""
@@ -571,85 +606,11 @@ def launch_skier(ph: SkierPhysics, v0: float, start_yaw_rate: bool = True):
     d.qvel[ph.carrier_dof[1]] = v0 * math.sin(yaw)
     if start_yaw_rate:
         st = ph.state
-        mean = 0.5 * (st[prog.ST_LEFT] + st[prog.ST_RIGHT])
+        lean = -0.5 * (st[prog.ST_LEFT] + st[prog.ST_RIGHT])   # > 0 in a left turn
         d.qvel[ph.carrier_dof[3]] = math.copysign(
-            v0 / (ph.ski.sidecut_radius * math.cos(mean)), mean)
+            v0 / (ph.ski.sidecut_radius * math.cos(lean)), lean)
     d.time = 0.0
     mujoco.mj_forward(m, d)
-
-
-# ---------------------------------------------------------------------- recording
-_SCALARS = ("time", "x", "y", "z", "vx", "vy", "vz", "com_x", "com_y", "com_z", "yaw",
-            "yaw_rate", "pitch", "roll", "leg", "beta", "turn", "direction", "phase",
-            "servo_torque", "target_yaw_rate", "roll_torque", "drive_error")
-_PER_SKI = ("edge_angle", "edge_target", "track_x", "track_y", "shank_torque", "leg_force",
-            "lateral_mean", "normal_mean",
-            "normal_total", "lateral_total")
-
-
-class _Recorder:
-    def __init__(self, ph: SkierPhysics, n_max: int):
-        self.ph = ph
-        self.n = 0
-        self.s = {k: np.zeros(n_max) for k in _SCALARS}
-        self.k = {k: np.zeros((n_max, 2)) for k in _PER_SKI}
-        nj = len(ph.bend_qadr[0])
-        # the kernel's per-sub-segment outputs, one copy per record (split in fields())
-        self.raw = np.zeros((n_max,) + ph.out.shape, dtype=np.float32)
-        self.bend = np.zeros((n_max, 2, nj), dtype=np.float32)
-        self.twist = np.zeros((n_max, 2, len(ph.twist_qadr[0])), dtype=np.float32)
-
-    def record(self):
-        ph, i = self.ph, self.n
-        d = ph.data
-        s, k = self.s, self.k
-        q = d.qpos
-        s["time"][i] = d.time
-        pos = d.xipos[ph.skier_id]
-        s["x"][i], s["y"][i], s["z"][i] = pos
-        s["vx"][i], s["vy"][i], s["vz"][i] = ph.frame_velocity()
-        s["com_x"][i], s["com_y"][i], s["com_z"][i] = ph.system_com()
-        s["yaw"][i] = q[ph.carrier_qadr[3]]
-        s["yaw_rate"][i] = ph.yaw_rate()
-        s["pitch"][i] = q[ph.carrier_qadr[4]]
-        s["roll"][i] = q[ph.carrier_qadr[5]]
-        s["leg"][i] = q[ph.leg_qadr].mean()
-        st = ph.state
-        s["beta"][i] = st[prog.ST_BETA]
-        s["turn"][i] = st[prog.ST_TURN]
-        s["direction"][i] = st[prog.ST_DIRECTION]
-        s["phase"][i] = st[prog.ST_PHASE]
-        s["servo_torque"][i] = st[prog.ST_SERVO_TORQUE]
-        s["target_yaw_rate"][i] = st[prog.ST_TARGET_YAW_RATE]
-        joints = np.r_[q[ph.carrier_qadr[5]], q[ph.shank_qadr]]
-        now = np.zeros(5)
-        lp = ph.leg_params
-        prog.driving_targets(*prog.program_angles_at(d.time, ph.program_vec, st), lp[0], lp[1],
-                             lp[2], lp[3], now)
-        s["drive_error"][i] = np.abs(joints - now[:3]).max()
-        ct = ph.constraint_torques()
-        s["roll_torque"][i] = ct[0]
-        k["leg_force"][i] = ct[3:5]
-        k["shank_torque"][i] = ct[1:3]
-        k["edge_angle"][i] = ph.edge_angle()
-        k["edge_target"][i] = (st[prog.ST_LEFT], st[prog.ST_RIGHT])
-        tp = ph.track_point()
-        k["track_x"][i] = tp[:, 0]
-        k["track_y"][i] = tp[:, 1]
-        self.raw[i] = ph.out
-        k["normal_total"][i] = ph.normal_force().sum(axis=1)
-        k["lateral_total"][i] = ph.lateral_force().sum(axis=1)
-        sums = ph.force_sums
-        steps = sums[0, 2]
-        k["lateral_mean"][i] = sums[:, 0] / steps if steps else k["lateral_total"][i]
-        k["normal_mean"][i] = sums[:, 1] / steps if steps else k["normal_total"][i]
-        sums[:] = 0.0
-        self.bend[i] = ph.bend_deflection()
-        self.twist[i] = ph.twist()
-        self.n += 1
-
-    def fields(self) -> dict:
-        return kernel_fields(self.raw[: self.n], self.ph.n_ski)
 
 
 def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
@@ -671,7 +632,7 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
         :class:`Skier`, :class:`EdgeProgram`, :class:`SequenceScenario` (defaults: seed 002).
     solver, contact : optional
         :func:`default_skier_solver`, :class:`ContactSettings`.
-    progress : None, True or callable(done_s, total_s)
+    progress : None or callable(done_s, total_s)
 
     Returns
     -------
@@ -680,7 +641,14 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
         skier CoM and its velocity, yaw, roll, beta, turn index, the programmed and measured
         edge angles, the driving constraints' torques, the servo torque, the track of each
         ski's 10th segment, per sub-segment penetration and forces, bending and torsion hinge
-        angles. Attrs: status, wall times, ski and snow data, the specs.
+        angles. Attrs: status ("completed", "stopped", "fallen", "airborne": physical
+        outcomes), wall times, ski and snow data, the specs.
+
+    Raises
+    ------
+    DivergenceError
+        A numerical failure (:mod:`skisim.dynamics.simulate`); its ``partial`` holds the run
+        so far, marked failed.
     """
     slope = slope or Slope(math.radians(15.0))
     skier = skier or Skier()
@@ -708,171 +676,8 @@ def simulate_sequence(ski: Ski, snow: Snow, slope: Slope | None = None,
                                 f"{ph.time:.2f} s")
         return None
 
-    rec, status, message, run_wall = run_recorded(
-        ph, lambda n: _Recorder(ph, n), scenario.duration, solver, progress, stop)
-    return _to_dataset(rec, ph, status, message, _time.perf_counter() - wall0, run_wall,
-                       settle_wall, snow, contact, skier, program, scenario, slope)
-
-
-def _to_dataset(rec, ph, status, message, wall, run_wall, settle_wall, snow, contact, skier,
-                program, scenario, slope) -> xr.Dataset:
-    n = rec.n
-    s, k, f = rec.s, rec.k, rec.fields()
-
-    def var(data, dims, units, long_name):
-        return xr.Variable(dims, data, {"units": units, "long_name": long_name})
-
-    T, TS, TSX = ("time",), ("time", "ski"), ("time", "ski", "xi")
-    meta = {
-        "x": ("m", "skier CoM, down the fall line"),
-        "y": ("m", "skier CoM, across the slope"),
-        "z": ("m", "skier CoM, height above the snow plane"),
-        "vx": ("m/s", "skier CoM velocity down the fall line"),
-        "vy": ("m/s", "skier CoM velocity across the slope"),
-        "vz": ("m/s", "skier CoM velocity normal to the snow"),
-        "com_x": ("m", "CoM of the whole skier-ski system, down the fall line"),
-        "com_y": ("m", "CoM of the whole skier-ski system, across the slope"),
-        "com_z": ("m", "CoM of the whole skier-ski system, height"),
-        "yaw": ("rad", "angle of the skis' long axis from the fall line"),
-        "yaw_rate": ("rad/s", "yaw rate about the snow normal"),
-        "pitch": ("rad", "pitch of the skier-ski system (nose down +)"),
-        "roll": ("rad", "roll hinge angle (= minus the mean programmed edge angle)"),
-        "leg": ("m", "mean leg extension beyond the standing height"),
-        "beta": ("rad", "traverse angle of the current program turn"),
-        "turn": ("1", "program turn index (0 = first turn)"),
-        "direction": ("1", "program turn direction (+1 left, -1 right)"),
-        "phase": ("1", "program phase (0 carving, 1 edge change)"),
-        "servo_torque": ("N m", "yaw servo torque about the snow normal"),
-        "target_yaw_rate": ("rad/s", "yaw rate the servo steers to"),
-        "roll_torque": ("N m", "torque of the roll driving constraint"),
-        "drive_error": ("rad", "largest deviation of the roll and shank hinges from the "
-                        "program's targets at the same time"),
-    }
-    data_vars = {name: var(s[name][:n], T, *meta[name]) for name in meta}
-    data_vars["speed"] = var(np.hypot(np.hypot(s["vx"][:n], s["vy"][:n]), s["vz"][:n]), T,
-                             "m/s", "skier CoM speed")
-    per_ski = {
-        "edge_angle": ("rad", "edge angle at the mounting segment (+ = left edge down)"),
-        "edge_target": ("rad", "programmed edge angle (+ = left edge down)"),
-        "track_x": ("m", "10th segment centre (base), down the fall line"),
-        "track_y": ("m", "10th segment centre (base), across the slope"),
-        "shank_torque": ("N m", "torque of the shank driving constraint"),
-        "leg_force": ("N", "force of the leg-length driving constraint (+ = pushing the ski "
-                      "away from the CoM)"),
-        "normal_total": ("N", "total penetration force of the ski"),
-        "lateral_total": ("N", "total shear force of the ski, + = rightward of the edge"),
-        "lateral_mean": ("N", "total shear force of the ski, mean over the steps of the "
-                         "record interval"),
-        "normal_mean": ("N", "total penetration force of the ski, mean over the steps of the "
-                        "record interval"),
-    }
-    for name, (u, ln) in per_ski.items():
-        data_vars[name] = var(k[name][:n], TS, u, ln)
-    per_sub = {
-        "penetration": ("m", "edge penetration normal to the snow"),
-        "normal_force": ("N", "penetration force of the sub-segment, normal to the snow"),
-        "lateral_force": ("N", "shear force of the sub-segment in the snow plane, + = rightward"),
-        "shear_utilisation": ("1", "shear force / p* e L (1 = at the shear limit)"),
-        "local_edge_angle": ("rad", "edge angle of the running surface at the sub-segment"),
-    }
-    for name, (u, ln) in per_sub.items():
-        data_vars[name] = var(f[name], TSX, u, ln)
-    data_vars["bend_angle"] = var(rec.bend[:n], ("time", "ski", "joint"), "rad",
-                                  "bending of the segment ahead relative to the one behind, "
-                                  "minus the unloaded shape")
-    data_vars["twist_angle"] = var(rec.twist[:n], ("time", "ski", "joint"), "rad",
-                                   "twist of the segment ahead relative to the one behind")
-    chain = ph.layout.chains[0]
-    joint_xi = np.array([chain.bounds[i] if i > chain.binding_segment else chain.bounds[i + 1]
-                         for i in _chain_order(chain)])
-    order = np.argsort(joint_xi)
-    # add_ski_chain measures a rear hinge as the rear segment relative to the one ahead of
-    # it: flip those so that every angle is (segment ahead) - (segment behind), one sign
-    # convention for the curvature and the twist along the whole ski
-    sign = np.array([1.0 if i > chain.binding_segment else -1.0 for i in _chain_order(chain)])
-    for name in ("bend_angle", "twist_angle"):
-        values = data_vars[name].values * sign
-        data_vars[name] = xr.Variable(data_vars[name].dims, values[:, :, order],
-                                      data_vars[name].attrs)
-    ref = np.array([np.asarray(r) for r in ph.bend_ref]) * sign
-    data_vars["bend_reference"] = var(ref[:, order], ("ski", "joint"), "rad",
-                                      "bending hinge angle of the unloaded ski (camber, shovel)")
-    ds = xr.Dataset(data_vars, coords={
-        "time": var(s["time"][:n], T, "s", "time after the launch"),
-        "ski": ("ski", list(SIDES)),
-        "xi": var(ph.xi, ("xi",), "m", "station along the ski from the tail"),
-        "sub_segment_length": var(ph.sub_length, ("xi",), "m", "sub-segment length"),
-        "joint_xi": var(joint_xi[order], ("joint",), "m", "station of the segment joint"),
-    })
-    ski = ph.ski
-    ds.attrs.update({
-        "skisim_version": __version__,
-        "model": "skier (seed 002)",
-        "status": status,
-        "status_message": message,
-        "wall_time_s": wall,
-        "run_wall_time_s": run_wall,
-        "settle_wall_time_s": settle_wall,
-        "simulated_s": float(s["time"][n - 1]) if n else 0.0,
-        "slope_inclination_rad": slope.inclination,
-        "sidecut_radius_m": ski.sidecut_radius,
-        "sidecut_depth_m": ski.sidecut_depth,
-        "tail_contact_xi_m": ski.tail_contact_xi,
-        "shovel_contact_xi_m": ski.shovel_contact_xi,
-        "mounting_xi_m": ph.skier_model.mount_xi,
-        "ski_length_m": ski.length,
-        "shear_strength_pa": snow.shear_strength if snow is not None else float("nan"),
-        "hardness_n_m3": snow.hardness if snow is not None else float("nan"),
-        "mu0": snow.mu0 if snow is not None else float("nan"),
-        "mu1": snow.mu1 if snow is not None else float("nan"),
-        "total_mass_kg": ph.total_mass(),
-        "timestep_s": float(ph.model.opt.timestep),
-        "segments": ph.solver.segments,
-        "sub_segments": contact.sub_segments,
-        "ski_name": ski.name,
-        "first_turn": scenario.first_turn,
-        "skier": repr(asdict(skier)),
-        "program": repr(asdict(program)),
-        "scenario": repr(asdict(scenario)),
-        "contact": repr(asdict(contact)),
-    })
-    return ds
-
-
-def _chain_order(chain):
-    """Segment indices in the order add_ski_chain created their joints."""
-    n = len(chain.body_names)
-    b = chain.binding_segment
-    return list(range(b + 1, n)) + list(range(b - 1, -1, -1))
-
-
-# ---------------------------------------------------------------------- config entry point
-def run_skier_case(cfg: dict, progress=None) -> tuple[dict, xr.Dataset]:
-    """Run one skier case from a resolved config dict (SI units) and summarise it.
-
-    Reads ``cfg["ski"]`` (a :class:`Ski` under ``"spec"``/``"ski"`` or a preset name), ``snow``,
-    ``slope``, ``skier``, ``program``, ``scenario``, ``solver``, ``contact`` (see
-    :func:`skisim.io.skier_config.specs_from_config`).
-
-    Returns
-    -------
-    (summary, dataset)
-        :func:`skisim.analysis.sequence.sequence_summary` of the run and the Dataset.
-    """
-    from ..analysis.sequence import sequence_summary
-    from ..io.skier_config import specs_from_config
-
-    specs = specs_from_config(cfg)
-    ds = simulate_sequence(progress=progress, **specs)
-    return sequence_summary(ds), ds
-
-
-def skier_mjcf(cfg: dict) -> str:
-    """MJCF text of the configured skier-ski system (``skisim model --mjcf``), as built, before
-    the start pose is set."""
-    from ..io.skier_config import specs_from_config
-
-    s = specs_from_config(cfg)
-    model = build_skier(s["ski"], s["skier"], s["slope"].inclination, s["solver"], s["contact"])
-    model.spec.compile()
-    return model.spec.to_xml()
+    rec, status, message, run_wall, failure = run_recorded(
+        ph, lambda n: SkierRecorder(ph, n), scenario.duration, solver, progress, stop)
+    ds = skier_dataset(rec, ph, status, message, _time.perf_counter() - wall0, run_wall,
+                     settle_wall, snow, contact, skier, program, scenario, slope)
+    return result_or_raise(ds, failure)

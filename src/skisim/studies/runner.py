@@ -8,7 +8,7 @@
    ``<out>/cases/<key>.json``; valid records are reused (failed ones too, unless
    ``retry_failed``), truncated or corrupted ones are recomputed;
 3. send the remaining cases in batches to a backend (local processes, dask.distributed, or this
-   process) and store each record atomically as its batch returns, with a tqdm progress bar (ETA
+   process) and store each record atomically as its batch returns, with a progress bar (ETA
    and failure count);
 4. write ``study.nc`` and ``study.csv`` and call the study's post-processing hook, if any.
 
@@ -138,18 +138,35 @@ def load_hook(spec: str | Callable | None) -> Callable | None:
     return hook
 
 
-def _progress_bar(total: int, initial: int, name: str, enabled: bool):
-    from tqdm.auto import tqdm
+class _NoBar:
+    """The progress bar of a run without one."""
 
-    tqdm.monitor_interval = 0  # no monitor thread: worker processes are forked after this
-    return tqdm(total=total, initial=initial, desc=name, unit="case", disable=not enabled,
-                dynamic_ncols=True, smoothing=0.1)
+    def update(self, n: int) -> None:
+        pass
+
+    def set_postfix(self, **values) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def _progress_bar(progress, total: int, initial: int, name: str):
+    """The bar of ``progress``: a factory ``progress(total, initial, name)`` returning an object
+    with ``update(n)``, ``set_postfix(**values)`` and ``close()`` (the command line passes a tqdm
+    bar), or none for None/False."""
+    if not progress:
+        return _NoBar()
+    if not callable(progress):
+        raise TypeError("progress must be None, False or a bar factory progress(total, "
+                        "initial, name)")
+    return progress(total, initial, name)
 
 
 def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
               scheduler: str | None = None, case_function: Callable | None = None,
               resolver: Callable | None = None, overrides: tuple[str, ...] = (),
-              batch_size: int | None = None, progress: bool = True,
+              batch_size: int | None = None, progress=None,
               retry_failed: bool = False, postprocess: str | Callable | None = None,
               backend=None, fields: bool | None = None) -> StudyResult:
     """Run a study with caching and resume; see the module docstring.
@@ -173,8 +190,10 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
         ``--set`` strings applied to every case.
     batch_size : int, optional
         Cases per task (default :func:`choose_batch_size`).
-    progress : bool
-        Show a tqdm progress bar (stderr).
+    progress : callable or None
+        A bar factory ``progress(total, initial, name)`` returning an object with
+        ``update(n)``, ``set_postfix(**values)`` and ``close()`` (``skisim study`` passes a tqdm
+        bar on stderr); None: no bar.
     retry_failed : bool
         Recompute cases whose cached record says they failed.
     postprocess : str or callable, optional
@@ -228,7 +247,7 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
     items = list(todo.items())
     batches = [items[i:i + size] for i in range(0, len(items), size)]
 
-    bar = _progress_bar(n_unique, n_cached, study.name, progress)
+    bar = _progress_bar(progress, n_unique, n_cached, study.name)
     n_failed = sum(r["status"] == "failed" for r in records.values())
     bar.set_postfix(failed=n_failed)
     n_computed = 0
