@@ -25,13 +25,13 @@ def register(subparsers):
 def run(args) -> int:
     import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
     from skisim.dynamics.run import sledge_mjcf
+    from skisim.io.atomic import atomic_write_text
 
     cfg = _common.config_from_args(args, command="model")
     xml = sledge_mjcf(cfg)
     if args.mjcf:
         path = Path(args.mjcf)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(xml)
+        atomic_write_text(path, xml)
         summary = {"mjcf": str(path), "bytes": len(xml)}
         if args.json:
             _common.emit_json(summary)

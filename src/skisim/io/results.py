@@ -1,4 +1,6 @@
-"""Result writers: NetCDF (xarray, engine h5netcdf) with NetCDF-safe attrs, and JSON summaries."""
+"""Result writers: NetCDF (xarray, engine h5netcdf) with NetCDF-safe attrs, and JSON summaries.
+
+Both write atomically through :mod:`skisim.io.atomic` (unique temporary name, fsync, replace)."""
 
 from __future__ import annotations
 
@@ -8,7 +10,10 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
-__all__ = ["netcdf_engine", "netcdf_safe_attrs", "to_jsonable", "write_json", "write_netcdf"]
+from .atomic import atomic_path, atomic_write_text
+
+__all__ = ["netcdf_engine", "netcdf_safe_attrs", "open_netcdf", "to_jsonable", "write_json",
+           "write_netcdf"]
 
 
 def to_jsonable(obj):
@@ -82,11 +87,10 @@ def write_netcdf(ds, path) -> Path:
     out.attrs = netcdf_safe_attrs({**ds.attrs, "skisim_version": __version__})
     for name in out.variables:
         out[name].attrs = netcdf_safe_attrs(ds[name].attrs)
-    tmp = path.with_name(path.name + ".tmp")
     engine = netcdf_engine()
     out.attrs["netcdf_engine"] = engine
-    out.to_netcdf(tmp, engine=engine)
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:  # unique temporary name, fsync, os.replace
+        out.to_netcdf(tmp, engine=engine)
     return path
 
 
@@ -101,9 +105,42 @@ def netcdf_engine() -> str:
 
 
 def write_json(obj, path) -> Path:
-    """Write ``obj`` as JSON (NaN -> null) to ``path``."""
+    """Write ``obj`` as JSON (NaN -> null) to ``path`` atomically."""
+    return atomic_write_text(path, json.dumps(to_jsonable(obj), indent=2, allow_nan=False) + "\n")
+
+
+def open_netcdf(path, field: str = "FILE"):
+    """Read a NetCDF result file into memory (file closed); a file that is missing, unreadable
+    or not NetCDF raises a SpecError naming ``field`` (exit 2) instead of an xarray traceback.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (study.nc, pressure.nc, turn.nc, ...).
+    field : str
+        What the user gave (``STUDY_DIR``, ``DIR``), for the message.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
+    import xarray as xr
+
+    from skisim.specs import SpecError
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(to_jsonable(obj), indent=2, allow_nan=False) + "\n",
-                    encoding="utf-8")
-    return path
+    try:
+        with xr.open_dataset(path) as opened:
+            return opened.load()
+    except FileNotFoundError:
+        raise SpecError(field, str(path), "no such file") from None
+    except IsADirectoryError:
+        raise SpecError(field, str(path), "is a directory, not a NetCDF file") from None
+    except OSError as exc:
+        raise SpecError(field, str(path), f"cannot be read: {exc.strerror or exc}") from None
+    except Exception as exc:  # xarray/h5py/scipy: ValueError, TypeError, KeyError, ...
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if "did not find a match" in text:  # xarray: no engine recognises the bytes
+            raise SpecError(field, str(path), "is not a NetCDF file") from None
+        raise SpecError(field, str(path), f"is not a readable NetCDF file ({text[:120]})"
+                        ) from None

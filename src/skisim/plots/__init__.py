@@ -19,7 +19,10 @@ def finish(fig, path, dpi: int = 150):
         return fig
     from pathlib import Path
 
+    from skisim.io.atomic import atomic_path
+
     path = Path(path)
-    fig.savefig(path, dpi=dpi)
+    with atomic_path(path) as tmp:  # unique temporary name (same suffix: same format), replace
+        fig.savefig(tmp, dpi=dpi)
     figure_module().close(fig)
     return path

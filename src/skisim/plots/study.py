@@ -82,8 +82,11 @@ def _chunks(names: list[str]) -> list[list[str]]:
 
 
 def _save(fig, path: Path) -> Path:
+    from skisim.io.atomic import atomic_path
+
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    with atomic_path(path) as tmp:  # unique temporary name (same suffix: same format), replace
+        fig.savefig(tmp, dpi=110)
     _pyplot().close(fig)
     return path
 

@@ -8,7 +8,9 @@ already yielded are safe in the cache.
 
 - :class:`SerialBackend` (``workers=0``): in this process, for debugging.
 - :class:`ProcessBackend` (default): ``concurrent.futures.ProcessPoolExecutor`` with one process
-  per core (or ``workers``).
+  per core (or ``workers``). Each worker ignores Ctrl-C (the main process handles it) and ends
+  by itself within :data:`PARENT_POLL_S` when its parent dies, even by ``SIGKILL``; on Ctrl-C
+  the main process terminates the workers at once (the cases they finished are stored already).
 - :class:`DaskBackend`: ``scheduler="tcp://host:8786"`` connects to a running dask.distributed
   scheduler (its workers must have skisim installed); ``scheduler="local"`` starts a
   ``distributed.LocalCluster`` with ``workers`` single-threaded worker processes.
@@ -45,21 +47,42 @@ class SerialBackend:
 
     name = "serial"
     workers = 1
+    #: the cases run where the study's folder is: each case is stored as soon as it finishes
+    local_files = True
 
     def run(self, command: str, batches: list[Batch], case_function: Callable | None,
-            fields: bool = False) -> Iterator[list[dict]]:
+            fields: bool = False, cache_dir: str | None = None) -> Iterator[list[dict]]:
         for batch in batches:
-            yield run_batch(command, batch, case_function, fields)
+            yield run_batch(command, batch, case_function, fields, cache_dir)
 
-    def close(self) -> None:
+    def close(self, interrupted: bool = False) -> None:
         pass
 
 
-def _ignore_sigint() -> None:
-    """Worker processes leave Ctrl-C to the main process, which stops the study cleanly."""
+#: How often a worker process checks that its parent is still alive. [s]
+PARENT_POLL_S = 0.25
+
+
+def _watch_parent(parent_pid: int, interval_s: float = PARENT_POLL_S) -> None:
+    """End this process at once when ``parent_pid`` is no longer its parent (it died: the
+    process was re-parented to init or a subreaper). Runs in a daemon thread of each worker."""
+    import time
+
+    while True:
+        if os.getppid() != parent_pid:
+            os._exit(1)  # no cleanup: the parent that would collect our results is gone
+        time.sleep(interval_s)
+
+
+def _init_worker(parent_pid: int) -> None:
+    """Worker start-up: leave Ctrl-C to the main process (which stops the study cleanly) and
+    die with the parent (also when it is killed with SIGKILL and cannot clean up)."""
     import signal
+    import threading
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_watch_parent, args=(parent_pid,), name="skisim-parent-watch",
+                     daemon=True).start()
 
 
 class ProcessBackend:
@@ -72,19 +95,22 @@ class ProcessBackend:
     """
 
     name = "processes"
+    local_files = True
 
     def __init__(self, workers: int | None = None):
         self.workers = default_workers() if workers is None else int(workers)
         self._executor = None
 
     def run(self, command: str, batches: list[Batch], case_function: Callable | None,
-            fields: bool = False) -> Iterator[list[dict]]:
+            fields: bool = False, cache_dir: str | None = None) -> Iterator[list[dict]]:
         import concurrent.futures as cf
         from concurrent.futures.process import BrokenProcessPool
 
         self._executor = cf.ProcessPoolExecutor(max_workers=self.workers,
-                                                initializer=_ignore_sigint)
-        futures = [self._executor.submit(run_batch, command, batch, case_function, fields)
+                                                initializer=_init_worker,
+                                                initargs=(os.getpid(),))
+        futures = [self._executor.submit(run_batch, command, batch, case_function, fields,
+                                         cache_dir)
                    for batch in batches]
         try:
             for future in cf.as_completed(futures):
@@ -93,10 +119,30 @@ class ProcessBackend:
             raise StudyInterrupted(
                 f"a worker process died ({exc}); finished cases are cached") from exc
 
-    def close(self) -> None:
-        if self._executor is not None:
-            self._executor.shutdown(wait=True, cancel_futures=True)
-            self._executor = None
+    def close(self, interrupted: bool = False) -> None:
+        """Shut the workers down; ``interrupted``: at once, without waiting for running batches
+        (their finished cases are stored already, see :func:`~skisim.studies.cases.run_batch`).
+        """
+        executor, self._executor = self._executor, None
+        if executor is None:
+            return
+        if not interrupted:
+            executor.shutdown(wait=True, cancel_futures=True)
+            return
+        processes = list((getattr(executor, "_processes", None) or {}).values())
+        executor.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            try:
+                process.terminate()
+            except (OSError, AttributeError, ValueError):
+                pass
+        for process in processes:
+            try:
+                process.join(timeout=1.0)
+                if process.is_alive():
+                    process.kill()
+            except (OSError, AttributeError, ValueError, AssertionError):
+                pass
 
 
 class DaskBackend:
@@ -111,6 +157,7 @@ class DaskBackend:
     """
 
     name = "dask"
+    local_files = False  # the workers may be on other machines: records come back to us
 
     def __init__(self, scheduler: str, workers: int | None = None):
         from distributed import Client, LocalCluster
@@ -125,6 +172,10 @@ class DaskBackend:
         else:
             try:
                 self._client = Client(scheduler, timeout=10)
+            except ValueError as exc:  # an unknown address scheme, a malformed address
+                from skisim.specs import SpecError
+
+                raise SpecError("--scheduler", scheduler, str(exc)) from None
             except OSError as exc:
                 raise StudyInterrupted(
                     f"cannot reach the dask scheduler at {scheduler}: {exc}") from exc
@@ -178,7 +229,7 @@ class DaskBackend:
                     "finished cases are cached") from exc
             raise
 
-    def close(self) -> None:
+    def close(self, interrupted: bool = False) -> None:
         futures = getattr(self, "_futures", None)
         if futures:
             try:

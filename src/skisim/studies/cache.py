@@ -13,8 +13,9 @@ the same way.
 The digest covers the payload text exactly, so a truncated file (invalid JSON) and a file whose
 bytes were changed (digest mismatch) are both detected; :func:`read_record` then returns ``None``
 and the runner recomputes the case. Files are written to a temporary name in the same directory and
-moved into place with :func:`os.replace`, which is atomic on POSIX and Windows: a reader sees
-either no file or the complete file. There is deliberately no ``fsync``: it cost about 3 ms per
+moved into place with :func:`os.replace` (:func:`skisim.io.atomic.atomic_write_text`), which is
+atomic on POSIX and Windows: a reader sees either no file or the complete file. Unlike every other
+file skisim writes, a record is deliberately not ``fsync``-ed: it cost about 3 ms per
 record on this machine (half a statics solve), and what it protects against — a power loss
 leaving a renamed but unwritten file — is caught by the checksum and recomputed.
 """
@@ -23,9 +24,9 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import uuid
 from pathlib import Path
+
+from skisim.io.atomic import atomic_write_text
 
 RECORD_FIELDS = ("key", "status", "metrics", "error", "elapsed_s", "skisim_version")
 
@@ -46,47 +47,81 @@ def record_path(cache_dir: Path, key: str) -> Path:
     return Path(cache_dir) / f"{key}.json"
 
 
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically (temporary file in the same directory + os.replace)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:12]}.tmp")
-    try:
-        with open(tmp, "x", encoding="utf-8") as handle:  # "x": never reuse a file; umask applies
-            handle.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-
-
 def write_record(cache_dir: Path, record: dict) -> Path:
     """Store a case record (a JSON-able dict with a ``key``) with its checksum; return its path."""
     payload = canonical_json(record)
     digest = hashlib.sha256(payload.encode("utf-8")).hexdigest()
     path = record_path(cache_dir, record["key"])
-    atomic_write_text(path, json.dumps({"sha256": digest, "payload": payload}))
+    # no fsync: a torn record fails its checksum and is recomputed (see the module docstring)
+    atomic_write_text(path, json.dumps({"sha256": digest, "payload": payload}), fsync=False)
     return path
+
+
+def store_record(cache_dir: Path, record: dict) -> dict:
+    """Store a finished case (its fields first, then its record); return the stored record.
+
+    Parameters
+    ----------
+    cache_dir : Path
+        The study's ``cases/`` folder.
+    record : dict
+        A record of :func:`skisim.studies.cases.run_batch`; its ``_fields`` (a Dataset or None)
+        is written to ``<key>.nc`` and replaced by ``fields_sha256`` in the stored record. The
+        record gets the ``skisim_version`` of this process.
+    """
+    from skisim import __version__
+
+    record = dict(record)
+    case_fields = record.pop("_fields", None)
+    if case_fields is not None:  # the fields first: a record implies its fields
+        from skisim.io.results import write_netcdf
+
+        path = write_netcdf(case_fields, fields_path(cache_dir, record["key"]))
+        record["fields_sha256"] = file_sha256(path)
+    record["skisim_version"] = __version__
+    write_record(cache_dir, record)
+    return record
 
 
 def read_record(cache_dir: Path, key: str) -> dict | None:
     """The stored record of case ``key``, or ``None`` if it is missing, truncated or corrupted."""
+    return check_record(cache_dir, key)[0]
+
+
+def check_record(cache_dir: Path, key: str) -> tuple[dict | None, str | None]:
+    """The stored record of case ``key`` and, if it is unusable, why.
+
+    Returns
+    -------
+    record : dict or None
+        The record, or None if there is none or it is damaged.
+    problem : str or None
+        None when the record is fine or simply missing; otherwise what is wrong with the file
+        (unreadable, not JSON, checksum mismatch, another case's record).
+    """
     path = record_path(cache_dir, key)
     try:
         text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return None, None
+    except (OSError, UnicodeDecodeError) as exc:
+        return None, f"unreadable ({exc.__class__.__name__})"
+    try:
         wrapper = json.loads(text)
         payload = wrapper["payload"]
-        if hashlib.sha256(payload.encode("utf-8")).hexdigest() != wrapper["sha256"]:
-            return None
+        digest = wrapper["sha256"]
+    except (ValueError, KeyError, TypeError):
+        return None, "truncated or not a record (invalid JSON)"
+    if not isinstance(payload, str) or \
+            hashlib.sha256(payload.encode("utf-8")).hexdigest() != digest:
+        return None, "checksum mismatch (the file was changed)"
+    try:
         record = json.loads(payload)
-    except (OSError, ValueError, KeyError, TypeError, AttributeError):
-        return None
-    if not isinstance(record, dict) or record.get("key") != key:
-        return None
-    return record
+    except ValueError:
+        return None, "checksum matches but the payload is not JSON"
+    if not isinstance(record, dict) or record.get("key") != key or "status" not in record:
+        return None, "holds another case's record"
+    return record, None
 
 
 def file_sha256(path: Path) -> str | None:

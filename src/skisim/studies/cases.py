@@ -66,7 +66,7 @@ def scalar_metrics(summary) -> dict:
 
 def run_batch(command: str, items: list[tuple[str, dict]],
               case_function: Callable[[str, dict], dict] | None = None,
-              fields: bool = False) -> list[dict]:
+              fields: bool = False, cache_dir: str | None = None) -> list[dict]:
     """Run several cases one after the other; a failing case is recorded, not raised.
 
     Parameters
@@ -79,6 +79,11 @@ def run_batch(command: str, items: list[tuple[str, dict]],
         dataset)``; default :func:`run_case` (:func:`run_case_with_fields` with ``fields``).
     fields : bool
         Bring back each case's Dataset too (in the record's ``"_fields"``).
+    cache_dir : str, optional
+        The study's case cache, on a file system this worker shares with the study: each
+        record (and its fields) is stored there as soon as its case finishes, so that an
+        interrupted batch keeps its finished cases; such records carry ``"_stored": True`` and
+        no ``_fields``.
 
     Returns
     -------
@@ -108,5 +113,10 @@ def run_batch(command: str, items: list[tuple[str, dict]],
                   "elapsed_s": time.perf_counter() - start}
         if fields:
             record["_fields"] = dataset
+        if cache_dir is not None:
+            from .cache import store_record
+
+            record = store_record(cache_dir, record)
+            record["_stored"] = True
         records.append(record)
     return records

@@ -221,19 +221,18 @@ def attach_fields(dataset, field_files: list):
 
 
 def write_netcdf(dataset, path: Path) -> Path:
-    """Write the study Dataset to NetCDF atomically (temporary file + os.replace); return path."""
-    import os
+    """Write the study Dataset to NetCDF atomically (skisim.io.atomic.atomic_path); return path."""
+    from skisim.io.atomic import atomic_path
 
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    dataset.to_netcdf(tmp, engine=netcdf_engine())
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        dataset.to_netcdf(tmp, engine=netcdf_engine())
     return path
 
 
 def write_csv(dataset, path: Path) -> Path:
     """study.csv: one row per case (case, swept keys, status, metrics, wall time, error, key)."""
-    import os
+    from skisim.io.atomic import atomic_path
 
     path = Path(path)
     swept = json.loads(dataset.attrs.get("swept_keys", "[]"))
@@ -241,8 +240,7 @@ def write_csv(dataset, path: Path) -> Path:
                if v not in RESERVED and dataset[v].dims == ("case",)]  # no per-case fields
     columns = ["case", *swept, "case_status", *metrics, "case_wall_time_s", "case_error",
                "case_key"]
-    tmp = path.with_name(f".{path.name}.tmp")
-    with tmp.open("w", newline="", encoding="utf-8") as handle:
+    with atomic_path(path) as tmp, tmp.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(columns)
         arrays = [dataset[name].values for name in columns]  # once: indexing xarray is slow
@@ -255,16 +253,23 @@ def write_csv(dataset, path: Path) -> Path:
                 else:
                     row.append(str(value))
             writer.writerow(row)
-    os.replace(tmp, path)
     return path
 
 
-def open_study(study_dir: str | Path):
-    """Open ``study.nc`` of a study directory (loaded into memory, file closed)."""
-    import xarray as xr
+def open_study(study_dir: str | Path, field: str = "STUDY_DIR"):
+    """Open ``study.nc`` of a study directory (loaded into memory, file closed).
+
+    A missing, unreadable or damaged file, or a NetCDF file that is not a skisim study, raises a
+    :class:`~skisim.specs.SpecError` naming ``field``.
+    """
+    from skisim.io.results import open_netcdf
+    from skisim.specs import SpecError
 
     path = Path(study_dir)
     if path.is_dir():
         path = path / "study.nc"
-    with xr.open_dataset(path) as ds:
-        return ds.load()
+    ds = open_netcdf(path, field)
+    if "case" not in ds.dims or "case_status" not in ds.variables:
+        raise SpecError(field, str(path), "is a NetCDF file but not a skisim study "
+                        "(no 'case' dimension with 'case_status')")
+    return ds

@@ -22,20 +22,23 @@ from __future__ import annotations
 import importlib
 import json
 import math
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from skisim.io.atomic import atomic_write_text, lock_folder
+
 from .backends import SerialBackend, StudyInterrupted, make_backend
 from .cache import (
-    atomic_write_text,
     case_key,
+    check_record,
     fields_intact,
     fields_path,
-    file_sha256,
     read_record,
-    write_record,
+    record_path,
+    store_record,
 )
 from .results import assemble_dataset, attach_fields, write_csv, write_netcdf
 from .spec import Study, resolve_cases
@@ -113,6 +116,11 @@ def choose_batch_size(command: str, n_todo: int, workers: int, requested: int | 
     return max(1, min(by_cost, by_balance))
 
 
+def _where(overrides: dict) -> str:
+    """``key=value, ...`` of a case's overrides (for messages)."""
+    return ", ".join(f"{k}={v!r}" for k, v in overrides.items()) or "base config"
+
+
 def write_case_netcdf(dataset, path: Path) -> Path:
     """One case's Dataset to NetCDF with NetCDF-safe attrs, atomically (skisim.io.results)."""
     from skisim.io.results import write_netcdf as write_result
@@ -151,7 +159,8 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
               resolver: Callable | None = None, overrides: tuple[str, ...] = (),
               batch_size: int | None = None, progress: bool = True,
               retry_failed: bool = False, postprocess: str | Callable | None = None,
-              backend=None, fields: bool | None = None) -> StudyResult:
+              backend=None, fields: bool | None = None, out_option: str = "--out"
+              ) -> StudyResult:
     """Run a study with caching and resume; see the module docstring.
 
     Parameters
@@ -186,6 +195,15 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
         Keep each case's whole Dataset (``cases/<key>.nc``, checksummed) and put the fields in
         study.nc along ``case`` (default: the study's ``fields``; off). A cached case without
         intact fields is recomputed.
+    out_option : str
+        Name of the option that chose ``out_dir``, for error messages.
+
+    Raises
+    ------
+    skisim.io.atomic.FolderInUse
+        Another live skisim process is writing into ``out_dir`` (a SpecError: exit 2).
+    KeyboardInterrupt, StudyInterrupted
+        The run stopped early; every finished case is in the cache.
     """
     from skisim import __version__
 
@@ -195,6 +213,25 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
     configs = resolve_cases(study, resolver, tuple(overrides))  # raises before anything runs
     hook = load_hook(postprocess if postprocess is not None else study.postprocess)
     keys = [case_key(study.command, cfg, __version__) for cfg in configs]
+    with lock_folder(out, option=out_option, command=f"skisim study {study.name}"):
+        result = _run_locked(study, out, configs, keys, hook, started, __version__,
+                             keep_fields=keep_fields, workers=workers, scheduler=scheduler,
+                             case_function=case_function, overrides=overrides,
+                             batch_size=batch_size, progress=progress,
+                             retry_failed=retry_failed, backend=backend)
+    return result
+
+
+def _notice(message: str) -> None:
+    """One line on stderr (beside the progress bar) about something the user should know."""
+    print(f"warning: {message}", file=sys.stderr, flush=True)
+
+
+def _run_locked(study, out: Path, configs, keys, hook, started, version, *, keep_fields,
+                workers, scheduler, case_function, overrides, batch_size, progress,
+                retry_failed, backend) -> StudyResult:
+    """The body of :func:`run_study`, run while holding the lock of ``out``."""
+    __version__ = version
     cache_dir = out / "cases"
     cache_dir.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out / "study.json", json.dumps({
@@ -206,13 +243,19 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
 
     records: dict[str, dict] = {}
     todo: dict[str, dict] = {}
-    for key, cfg in zip(keys, configs, strict=True):
+    for index, (key, cfg) in enumerate(zip(keys, configs, strict=True)):
         if key in records or key in todo:
             continue  # the same config twice in one study: computed once
-        record = read_record(cache_dir, key)
+        record, problem = check_record(cache_dir, key)
+        if problem is not None:
+            _notice(f"case {index} ({_where(study.cases[index])}): cached record "
+                    f"{record_path(cache_dir, key)} is damaged ({problem}); recomputing it")
         usable = record is not None and (record["status"] == "ok" or not retry_failed)
         if usable and keep_fields and record["status"] == "ok":
             usable = fields_intact(cache_dir, record)
+            if not usable and record.get("fields_sha256"):
+                _notice(f"case {index} ({_where(study.cases[index])}): cached fields "
+                        f"{fields_path(cache_dir, key)} are missing or damaged; recomputing")
         if usable:
             records[key] = record
         else:
@@ -227,35 +270,41 @@ def run_study(study: Study, out_dir: str | Path, *, workers: int | None = None,
                              batch_size or study.batch_size)
     items = list(todo.items())
     batches = [items[i:i + size] for i in range(0, len(items), size)]
+    # where the workers see our folder, they store each case as it finishes (a batch cut short
+    # by Ctrl-C keeps its finished cases)
+    where = {"cache_dir": str(cache_dir)} if getattr(backend, "local_files", False) else {}
 
     bar = _progress_bar(n_unique, n_cached, study.name, progress)
     n_failed = sum(r["status"] == "failed" for r in records.values())
     bar.set_postfix(failed=n_failed)
     n_computed = 0
+    interrupted, closed = True, False
     try:
-        for batch_records in backend.run(study.command, batches, case_function, keep_fields):
+        for batch_records in backend.run(study.command, batches, case_function, keep_fields,
+                                         **where):
             for record in batch_records:
-                case_fields = record.pop("_fields", None)
-                if case_fields is not None:  # the fields first: a record implies its fields
-                    path = write_case_netcdf(case_fields, fields_path(cache_dir, record["key"]))
-                    record["fields_sha256"] = file_sha256(path)
-                record["skisim_version"] = __version__
-                write_record(cache_dir, record)
+                if not record.pop("_stored", False):
+                    record = store_record(cache_dir, record)
                 records[record["key"]] = record
                 n_computed += 1
                 n_failed += record["status"] == "failed"
             bar.update(len(batch_records))
             bar.set_postfix(failed=n_failed)
+        interrupted = False
     except (KeyboardInterrupt, StudyInterrupted) as exc:
-        remaining = n_unique - len(records)
-        message = (f"study {study.name!r} interrupted: {len(records)} of {n_unique} cases "
+        backend.close(interrupted=True)  # at once: running batches stored their finished cases
+        closed = True
+        done = sum(read_record(cache_dir, k) is not None for k in {*records, *todo})
+        remaining = n_unique - done
+        message = (f"study {study.name!r} interrupted: {done} of {n_unique} cases "
                    f"done, {remaining} left; run the same command again to resume")
         if isinstance(exc, KeyboardInterrupt):
             raise KeyboardInterrupt(message) from exc
         raise StudyInterrupted(f"{exc}\n{message}") from exc
     finally:
         bar.close()
-        backend.close()  # also on any other error: no worker processes left behind
+        if not closed:
+            backend.close(interrupted=interrupted)  # also on any other error: no workers left
 
     dataset = assemble_dataset(study, configs, keys, records, __version__)
     if keep_fields:

@@ -1,0 +1,299 @@
+"""Safe file output: atomic writes and a lock on an output folder in use.
+
+Every file skisim writes goes through :func:`atomic_path` (or its shortcuts
+:func:`atomic_write_text` and :func:`atomic_write_bytes`): the content is written to a temporary
+file with a unique name in the target's directory (``.<name>.<random><suffix>``), flushed and
+``fsync``-ed, moved onto the target with :func:`os.replace` (atomic on POSIX and Windows) and the
+directory is ``fsync``-ed. A reader, or a second writer, sees either the old file or the complete
+new one, never a mixture; two writers of the same target leave one complete file (the last one
+replaced).
+
+An output folder is locked for the time a run writes into it by :func:`lock_folder`: the lock file
+``<folder>/.skisim.lock`` holds the pid, host, command and start time of its owner and carries an
+``fcntl.flock`` lock, which the operating system releases when the owner ends in whatever way
+(also ``SIGKILL``). A lock file left by a dead process is therefore taken over silently; a live
+owner makes :func:`lock_folder` raise :class:`FolderInUse` (a :class:`~skisim.specs.SpecError`,
+exit 2) at once, naming the owner. Where ``fcntl`` is missing (Windows) the lock file is created
+with ``O_CREAT | O_EXCL`` and a lock of a pid that is no longer alive on this host is taken over.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as _dt
+import json
+import os
+import socket
+import tempfile
+import threading
+from collections.abc import Iterator
+from pathlib import Path
+
+from skisim.specs import SpecError
+
+try:  # POSIX
+    import fcntl
+except ImportError:  # pragma: no cover - Windows
+    fcntl = None
+
+__all__ = ["FolderInUse", "atomic_path", "atomic_write_bytes", "atomic_write_text",
+           "check_out_dir", "lock_folder", "LOCK_NAME"]
+
+#: Name of the lock file inside a locked output folder.
+LOCK_NAME = ".skisim.lock"
+
+_UMASK_LOCK = threading.Lock()
+_UMASK: list[int] = []
+
+
+def _file_mode() -> int:
+    """Permission bits of a new regular file under the current umask (mkstemp uses 0600)."""
+    with _UMASK_LOCK:
+        if not _UMASK:
+            mask = os.umask(0o022)
+            os.umask(mask)
+            _UMASK.append(mask)
+    return 0o666 & ~_UMASK[0]
+
+
+def _fsync_directory(directory: Path) -> None:
+    """Make a rename in ``directory`` durable (a no-op where directories cannot be opened)."""
+    try:
+        fd = os.open(directory, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def atomic_path(target: str | os.PathLike, *, fsync: bool = True) -> Iterator[Path]:
+    """A temporary path to write ``target`` to; on success it replaces ``target`` atomically.
+
+    Parameters
+    ----------
+    target : str or os.PathLike
+        The file to write (its directory is created). The temporary file is in the same directory
+        and has the same suffix, so that writers choosing the format by the suffix (matplotlib's
+        ``savefig``, xarray's ``to_netcdf``) work unchanged.
+    fsync : bool
+        Flush the file and its directory to disk before returning (default). Only the checksummed
+        case records of a study turn it off (see :mod:`skisim.studies.cache`).
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file (it exists, empty, and may be overwritten or reopened by name).
+
+    Notes
+    -----
+    If the body raises, the temporary file is removed and ``target`` is left untouched.
+
+    Examples
+    --------
+    >>> with atomic_path(out / "figure.png") as tmp:   # doctest: +SKIP
+    ...     fig.savefig(tmp)
+    """
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
+                                suffix=target.suffix or ".tmp")
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        os.chmod(tmp, _file_mode())
+        if fsync:
+            with open(tmp, "rb+") as handle:
+                os.fsync(handle.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    if fsync:
+        _fsync_directory(target.parent)
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes, *, fsync: bool = True) -> Path:
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_path`); return the path."""
+    path = Path(path)
+    with atomic_path(path, fsync=fsync) as tmp:
+        tmp.write_bytes(data)
+    return path
+
+
+def atomic_write_text(path: str | os.PathLike, text: str, *, fsync: bool = True,
+                      newline: str | None = None) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically (see :func:`atomic_path`); return the path."""
+    path = Path(path)
+    with atomic_path(path, fsync=fsync) as tmp, open(tmp, "w", encoding="utf-8",
+                                                      newline=newline) as handle:
+        handle.write(text)
+    return path
+
+
+def check_out_dir(path: str | os.PathLike | None, option: str = "--out") -> Path | None:
+    """Make sure ``path`` is (or can be made) a writable directory, before any work is done.
+
+    Parameters
+    ----------
+    path : str, os.PathLike or None
+        The output folder of a command (None: no output, nothing checked).
+    option : str
+        The option's name for the error message.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The folder, created if it was missing.
+
+    Raises
+    ------
+    SpecError
+        ``path`` is an existing file, cannot be created, or is not writable.
+    """
+    if path is None:
+        return None
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise SpecError(option, str(path), "is an existing file, not a directory")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise SpecError(option, str(path), "is an existing file, not a directory") from None
+    except OSError as exc:
+        raise SpecError(option, str(path), f"cannot create the directory: {exc.strerror}"
+                        ) from None
+    try:
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".skisim-write-test.")
+    except OSError as exc:
+        raise SpecError(option, str(path), f"cannot write into the directory: {exc.strerror}"
+                        ) from None
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(probe)
+    return folder
+
+
+class FolderInUse(SpecError):
+    """An output folder is locked by another live skisim process (exit 2)."""
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # alive, but another user's
+        return True
+    except (OSError, OverflowError, ValueError):
+        return False
+    return True
+
+
+def _owner_text(path: Path) -> str:
+    """Who holds a lock, from the lock file's content."""
+    try:
+        owner = json.loads(path.read_text(encoding="utf-8"))
+        return (f"in use by skisim pid {owner['pid']} on host {owner['host']} since "
+                f"{owner['since']} ({owner.get('command', '?')})")
+    except (OSError, ValueError, KeyError, TypeError):
+        return "in use by another skisim process"
+
+
+def _owner_record(command: str) -> bytes:
+    return json.dumps({
+        "pid": os.getpid(), "host": socket.gethostname(),
+        "since": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+        "command": command,
+    }).encode("utf-8")
+
+
+def _refuse(folder: Path, option: str, lock: Path):
+    return FolderInUse(option, str(folder),
+                       f"{_owner_text(lock)}; wait for it or choose another folder")
+
+
+def _lock_flock(folder: Path, option: str, command: str):
+    """Take the flock-based lock; return its open file descriptor."""
+    lock = folder / LOCK_NAME
+    for _ in range(20):  # another process may replace the file between open and flock
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise _refuse(folder, option, lock) from None
+        except OSError:  # no flock on this file system (some network mounts)
+            os.close(fd)
+            return _lock_exclusive(folder, option, command)
+        try:
+            same = os.fstat(fd).st_ino == os.stat(lock).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            os.ftruncate(fd, 0)
+            os.write(fd, _owner_record(command))
+            return fd
+        os.close(fd)  # we locked a file its owner removed in between: try again
+    raise _refuse(folder, option, lock)
+
+
+def _lock_exclusive(folder: Path, option: str, command: str):
+    """O_EXCL lock file with stale-pid takeover (where flock is missing)."""
+    lock = folder / LOCK_NAME
+    host = socket.gethostname()
+    for _ in range(20):
+        try:
+            fd = os.open(lock, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+        except FileExistsError:
+            try:
+                owner = json.loads(lock.read_text(encoding="utf-8"))
+                stale = owner["host"] == host and not _pid_alive(int(owner["pid"]))
+            except FileNotFoundError:
+                continue
+            except (OSError, ValueError, KeyError, TypeError):
+                stale = False
+            if not stale:
+                raise _refuse(folder, option, lock) from None
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(lock)
+            continue
+        os.write(fd, _owner_record(command))
+        return fd
+    raise _refuse(folder, option, lock)
+
+
+@contextlib.contextmanager
+def lock_folder(folder: str | os.PathLike, *, option: str = "--out",
+                command: str = "skisim") -> Iterator[Path]:
+    """Hold the lock of output folder ``folder`` (created if missing) for the body's duration.
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The output folder.
+    option : str
+        Name of the option that chose the folder, for the error message.
+    command : str
+        What the owner runs (recorded in the lock file, shown to a refused second run).
+
+    Raises
+    ------
+    FolderInUse
+        Another live process holds the lock; the message names its pid, host and start time.
+    """
+    folder = check_out_dir(folder, option)
+    lock = folder / LOCK_NAME
+    fd = (_lock_flock if fcntl is not None else _lock_exclusive)(folder, option, command)
+    try:
+        yield folder
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(lock)  # before the fd closes: no one can lock this inode after us
+        os.close(fd)
