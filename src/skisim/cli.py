@@ -74,7 +74,12 @@ def main(argv: list[str] | None = None) -> int:
         if _is_solver_error(exc) and not debug:
             print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr)
             return 1
-        raise
+        from skisim.commands._errors import exit_status_for  # OS errors: one line, exit 2
+
+        status = None if debug else exit_status_for(exc)
+        if status is None:
+            raise
+        return status
 
 
 if __name__ == "__main__":

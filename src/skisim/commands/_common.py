@@ -6,6 +6,7 @@ Every subcommand builds its parser with these helpers so the options read the sa
 - ``add_set_option(parser)``: repeatable ``--set dotted.key=value``;
 - ``add_json_option``, ``add_out_option``, ``add_debug_option`` (``add_common_options`` adds all);
 - ``config_from_args(args, command)``: the resolved config (:func:`skisim.io.config.load_config`);
+- ``check_out(args)``: ``--out`` checked (and created) before any work is done;
 - ``emit_json(obj)``: exactly one JSON object on stdout, NaN -> null;
 - ``print_table(rows)``: an aligned two-column table.
 
@@ -29,6 +30,7 @@ __all__ = [
     "add_json_option",
     "add_out_option",
     "add_set_option",
+    "check_out",
     "config_from_args",
     "emit_json",
     "format_value",
@@ -93,11 +95,28 @@ def config_from_args(args: argparse.Namespace, command: str | None = None,
     """The resolved config of ``args.config`` (or ``default`` when no file is given) with the
     ``--set`` overrides applied."""
     from skisim.io.config import load_config
+    from skisim.specs import SpecError
 
     source = getattr(args, "config", None)
     if source is None:
         source = dict(default or {})
-    return load_config(source, getattr(args, "overrides", ()) or (), command=command)
+    try:
+        return load_config(source, getattr(args, "overrides", ()) or (), command=command)
+    except UnicodeDecodeError:  # a binary file given as CONFIG
+        raise SpecError("CONFIG", str(source), "is not a text (UTF-8 TOML) file") from None
+    except IsADirectoryError:
+        raise SpecError("CONFIG", str(source), "is a directory, not a TOML file") from None
+    except PermissionError:
+        raise SpecError("CONFIG", str(source), "cannot be read (permission denied)") from None
+
+
+def check_out(args: argparse.Namespace, option: str = "--out") -> Path | None:
+    """Check ``args.out`` before any work: an existing file, an uncreatable or unwritable folder
+    is a SpecError naming ``--out`` (exit 2) now, not a traceback after a long simulation.
+    Returns the folder (created) or None when no ``--out`` was given."""
+    from skisim.io.atomic import check_out_dir
+
+    return check_out_dir(getattr(args, "out", None), option)
 
 
 def to_jsonable(obj):
@@ -149,8 +168,8 @@ def print_table(rows: Mapping | Iterable, title: str | None = None, stream=None)
         stream.write(f"  {str(key):<{width}}  {format_value(value)}\n")
 
 
-def out_dir(path) -> Path:
-    """Create (if needed) and return the output directory."""
-    path = Path(path)
-    path.mkdir(parents=True, exist_ok=True)
-    return path
+def out_dir(path, option: str = "--out") -> Path:
+    """Create (if needed) and return the output directory (SpecError if it cannot be one)."""
+    from skisim.io.atomic import check_out_dir
+
+    return check_out_dir(path, option)

@@ -32,7 +32,7 @@ def open_study_dir(path: str | Path):
     target = path / "study.nc" if path.is_dir() else path
     if not target.is_file():
         raise SpecError("STUDY_DIR", str(path), "holds no study.nc (run skisim study first)")
-    return open_study(target)
+    return open_study(target, "STUDY_DIR")  # a damaged or foreign file: SpecError
 
 
 def run(args) -> int:
@@ -48,7 +48,7 @@ def run(args) -> int:
                             "not a numeric metric of this study; metrics: " + ", ".join(known))
     study_dir = Path(args.study_dir)
     base = study_dir if study_dir.is_dir() else study_dir.parent
-    out = Path(args.out) if args.out else base / "figures"
+    out = _common.out_dir(Path(args.out) if args.out else base / "figures")
     paths = plot_study(ds, out, args.metrics)
     if args.json:
         _common.emit_json({"figures": [str(p) for p in paths]})

@@ -70,6 +70,7 @@ def solve_and_report(cfg: dict, out=None, json_output: bool = False):
 
 
 def run(args) -> int:
+    _common.check_out(args)
     cfg = _common.config_from_args(args, command="pressure")
     solve_and_report(cfg, out=args.out, json_output=args.json)
     return 0

@@ -21,9 +21,25 @@ def register(subparsers):
     return parser
 
 
+def check_report_target(out) -> None:
+    """``--out FILE`` must name a file in a writable folder (SpecError naming --out)."""
+    from pathlib import Path
+
+    from skisim.specs import SpecError
+
+    if out is None:
+        return
+    target = Path(out)
+    if target.is_dir():
+        raise SpecError("--out", str(out), "is a directory; give the report's file name, e.g. "
+                        f"{target / 'report.html'}")
+    _common.out_dir(target.parent, "--out")
+
+
 def run(args) -> int:
     from skisim.report import write_report
 
+    check_report_target(args.out)
     path = write_report(args.directory, args.out)
     if args.json:
         _common.emit_json({"report": str(path), "bytes": path.stat().st_size})

@@ -73,6 +73,7 @@ def describe_ski(cfg: dict, out=None, plot: bool = True, json_output: bool = Fal
 
 
 def run(args) -> int:
+    _common.check_out(args)
     cfg = _common.config_from_args(args)
     describe_ski(cfg, out=args.out, plot=not args.no_plot, json_output=args.json)
     return 0

@@ -7,6 +7,12 @@ from pathlib import Path
 
 from . import _common
 
+#: Exit status of a study in which some cases failed (after writing every result).
+EXIT_CASES_FAILED = 3
+
+#: Address schemes of dask.distributed a --scheduler may use.
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx", "inproc")
+
 
 def register(subparsers):
     parser = subparsers.add_parser(
@@ -49,9 +55,12 @@ def _check_options(args) -> None:
         raise SpecError("--batch-size", args.batch_size, "must be >= 1")
     if args.scheduler and args.workers == 0:
         raise SpecError("--workers", 0, "0 (this process) cannot be combined with --scheduler")
-    if args.scheduler and args.scheduler != "local" and "://" not in args.scheduler:
-        raise SpecError("--scheduler", args.scheduler,
-                        "give tcp://host:port of a dask scheduler, or 'local'")
+    if args.scheduler and args.scheduler != "local":
+        scheme, sep, address = args.scheduler.partition("://")
+        if not sep or scheme not in SCHEDULER_SCHEMES or not address:
+            raise SpecError("--scheduler", args.scheduler,
+                            "give tcp://host:port of a dask scheduler, or 'local' (schemes: "
+                            + ", ".join(SCHEDULER_SCHEMES) + ")")
 
 
 def print_summary(result, stream=None) -> None:
@@ -84,6 +93,7 @@ def run(args) -> int:
     _check_options(args)
     study = load_study(args.study)
     out = Path(args.out) if args.out else Path("out") / study.name
+    _common.out_dir(out)  # an existing file or an unwritable path: exit 2 before anything runs
     try:
         result = run_study(study, out, workers=args.workers, scheduler=args.scheduler,
                            overrides=tuple(args.overrides or ()), batch_size=args.batch_size,
@@ -99,4 +109,8 @@ def run(args) -> int:
         _common.emit_json(result.summary())
     else:
         print_summary(result)
+    if result.failures:
+        print(f"{len(result.failures)} of {result.n_cases} cases failed (see study.csv column "
+              f"case_status)", file=sys.stderr)
+        return EXIT_CASES_FAILED
     return 0

@@ -102,6 +102,7 @@ def run(args) -> int:
     import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
     from skisim.dynamics.run import run_turn_config
 
+    _common.check_out(args)  # before a long simulation, not after
     cfg = _common.config_from_args(args, command="turn")
     duration = cfg.get("scenario", {}).get("duration", 7.5)
     summary, ds = run_turn_config(cfg, progress=True if duration > 2.0 else None)

@@ -137,7 +137,11 @@ def open_netcdf(path, field: str = "FILE"):
     except IsADirectoryError:
         raise SpecError(field, str(path), "is a directory, not a NetCDF file") from None
     except OSError as exc:
-        raise SpecError(field, str(path), f"cannot be read: {exc.strerror or exc}") from None
+        if exc.errno is not None:  # the operating system's: permissions, I/O
+            raise SpecError(field, str(path), f"cannot be read: {exc.strerror}") from None
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise SpecError(field, str(path), f"is not a readable NetCDF file ({text[:120]})"
+                        ) from None  # h5py's "Unable to open file (...)": damaged content
     except Exception as exc:  # xarray/h5py/scipy: ValueError, TypeError, KeyError, ...
         text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         if "did not find a match" in text:  # xarray: no engine recognises the bytes

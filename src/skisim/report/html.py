@@ -136,7 +136,7 @@ def _study_sections(directory: Path) -> tuple[str, list[str]]:
     from skisim.plots.study import plot_study
     from skisim.studies.results import open_study
 
-    ds = open_study(directory / "study.nc")
+    ds = open_study(directory / "study.nc", "DIR")
     attrs = dict(ds.attrs)
     name = attrs.get("study_name", directory.name)
     status = ds["case_status"].values
@@ -179,12 +179,14 @@ def _study_sections(directory: Path) -> tuple[str, list[str]]:
 
 
 def _run_sections(directory: Path, nc: Path) -> tuple[str, list[str]]:
-    import xarray as xr
-
+    from skisim.io.results import open_netcdf
     from skisim.plots.study import plot_run_overview
 
-    with xr.open_dataset(nc) as opened:
-        ds = opened.load()
+    ds = open_netcdf(nc, "DIR")  # a damaged file: SpecError (exit 2), not a traceback
+    if not ds.data_vars:
+        from skisim.specs import SpecError
+
+        raise SpecError("DIR", str(nc), "holds no variables: not a skisim result file")
     attrs = dict(ds.attrs)
     command = attrs.get("command") or nc.stem
     summary_path = directory / "summary.json"
@@ -239,9 +241,17 @@ def build_report(directory: str | Path) -> str:
 
 def write_report(directory: str | Path, out: str | Path | None = None) -> Path:
     """Write the report of ``directory`` to ``out`` (default ``directory/report.html``)."""
-    from skisim.studies.cache import atomic_write_text
+    from skisim.io.atomic import atomic_write_text
+    from skisim.specs import SpecError
 
     directory = Path(directory)
     target = Path(out) if out else directory / "report.html"
-    atomic_write_text(target, build_report(directory))
+    try:
+        text = build_report(directory)
+    except SpecError:
+        raise
+    except (OSError, ValueError, KeyError, TypeError) as exc:  # a damaged input file
+        raise SpecError("DIR", str(directory), f"cannot be read: {type(exc).__name__}: "
+                        f"{str(exc).splitlines()[0][:120] if str(exc) else ''}") from None
+    atomic_write_text(target, text)
     return target

@@ -95,6 +95,12 @@ def read_study_file(path: str | Path) -> dict:
             return tomllib.load(handle)
     except FileNotFoundError as exc:
         raise SpecError("study", str(path), "no such study file") from exc
+    except IsADirectoryError:
+        raise SpecError("study", str(path), "is a directory, not a study file") from None
+    except PermissionError:
+        raise SpecError("study", str(path), "cannot be read (permission denied)") from None
+    except UnicodeDecodeError:
+        raise SpecError("study", str(path), "is not a text (UTF-8 TOML) file") from None
     except tomllib.TOMLDecodeError as exc:
         raise SpecError("study", str(path), f"is not valid TOML: {exc}") from exc
 
