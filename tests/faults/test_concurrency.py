@@ -10,7 +10,6 @@ import threading
 import pytest
 from faults.faulthelpers import SMALL_STUDY, assert_same_study, run_skisim, start_skisim
 
-from skisim.cli import main
 from skisim.io.atomic import (
     LOCK_NAME,
     FolderInUse,
@@ -19,14 +18,6 @@ from skisim.io.atomic import (
     atomic_write_text,
     lock_folder,
 )
-
-
-@pytest.fixture(scope="module")
-def clean_study(tmp_path_factory):
-    out = tmp_path_factory.mktemp("clean") / "study"
-    assert main(["study", str(SMALL_STUDY), "--out", str(out), "--workers", "0",
-                 "--no-progress"]) == 0
-    return out
 
 
 @pytest.mark.slow

@@ -79,24 +79,14 @@ def test_turn_out_on_an_unwritable_path_fails_before_simulating(cli, monkeypatch
     one_error_line(*cli("turn", SLEDGE, "--out", "/proc/version/x"), "--out")
 
 
-@pytest.fixture(scope="module")
-def small_study(tmp_path_factory):
-    from skisim.cli import main
-
-    out = tmp_path_factory.mktemp("os") / "study"
-    assert main(["study", str(SMALL_STUDY), "--out", str(out), "--workers", "0",
-                 "--no-progress"]) == 0
-    return out
-
-
-def test_report_out_is_a_directory(cli, small_study, tmp_path):
-    one_error_line(*cli("report", small_study, "--out", tmp_path), "--out = ",
+def test_report_out_is_a_directory(cli, clean_study, tmp_path):
+    one_error_line(*cli("report", clean_study, "--out", tmp_path), "--out = ",
                    "is a directory")
     assert list(tmp_path.iterdir()) == []
 
 
-def test_report_out_below_a_regular_file(cli, small_study, files):
-    one_error_line(*cli("report", small_study, "--out", files["plain"] / "r.html"), "--out")
+def test_report_out_below_a_regular_file(cli, clean_study, files):
+    one_error_line(*cli("report", clean_study, "--out", files["plain"] / "r.html"), "--out")
 
 
 def test_plot_of_a_plain_file(cli, files):
@@ -107,15 +97,15 @@ def test_plot_of_a_garbage_study_nc(cli, files):
     one_error_line(*cli("plot", files["garbage_study"]), "STUDY_DIR = ", "NetCDF")
 
 
-def test_plot_of_a_netcdf_file_that_is_not_a_study(cli, small_study, tmp_path):
+def test_plot_of_a_netcdf_file_that_is_not_a_study(cli, clean_study, tmp_path):
     import xarray as xr
 
     xr.Dataset({"x": ("t", [1.0, 2.0])}).to_netcdf(tmp_path / "study.nc")
     one_error_line(*cli("plot", tmp_path), "STUDY_DIR = ", "not a skisim study")
 
 
-def test_plot_out_is_a_file(cli, small_study, files):
-    one_error_line(*cli("plot", small_study, "--out", files["plain"]), "--out = ")
+def test_plot_out_is_a_file(cli, clean_study, files):
+    one_error_line(*cli("plot", clean_study, "--out", files["plain"]), "--out = ")
 
 
 @pytest.mark.parametrize("name", ["garbage_run", "text_run", "garbage_study"])
