@@ -42,7 +42,7 @@ def files(tmp_path):
 
 @pytest.mark.parametrize("command", ["pressure", "ski", "model", "turn"])
 def test_binary_file_as_config(cli, files, command):
-    one_error_line(*cli(command, files["binary"]), "CONFIG", "binary.toml", "not a text")
+    one_error_line(*cli(command, files["binary"]), "config = ", "binary.toml", "not a text")
 
 
 def test_binary_file_as_study(cli, files):

@@ -103,11 +103,11 @@ def config_from_args(args: argparse.Namespace, command: str | None = None,
     try:
         return load_config(source, getattr(args, "overrides", ()) or (), command=command)
     except UnicodeDecodeError:  # a binary file given as CONFIG
-        raise SpecError("CONFIG", str(source), "is not a text (UTF-8 TOML) file") from None
+        raise SpecError("config", str(source), "is not a text (UTF-8 TOML) file") from None
     except IsADirectoryError:
-        raise SpecError("CONFIG", str(source), "is a directory, not a TOML file") from None
+        raise SpecError("config", str(source), "is a directory, not a TOML file") from None
     except PermissionError:
-        raise SpecError("CONFIG", str(source), "cannot be read (permission denied)") from None
+        raise SpecError("config", str(source), "cannot be read (permission denied)") from None
 
 
 def check_out(args: argparse.Namespace, option: str = "--out") -> Path | None:
