@@ -65,14 +65,18 @@ def main(argv: list[str] | None = None) -> int:
     except SpecError as exc:
         if debug:
             raise
-        print(f"error: {exc}", file=sys.stderr)
+        from skisim.commands._errors import one_line
+
+        print(f"error: {one_line(exc)}", file=sys.stderr)  # user text with a newline: escaped
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
     except Exception as exc:
         if _is_solver_error(exc) and not debug:
-            print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr)
+            from skisim.commands._errors import one_line
+
+            print(f"error: {type(exc).__name__}: {one_line(exc)}", file=sys.stderr)
             return 1
         from skisim.commands._errors import exit_status_for  # OS errors: one line, exit 2
 

@@ -24,6 +24,16 @@ EXIT_BROKEN_PIPE = 141
 EXIT_BAD_INPUT = 2
 
 
+def one_line(text) -> str:
+    """``text`` with line breaks and other control characters escaped (``\\n``, ``\\x1e``),
+    so that an error message quoting user input stays one line on the terminal."""
+    text = str(text)
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in text)
+
+
 def _silence_stdout() -> None:
     """Point stdout at /dev/null so that the interpreter's final flush raises nothing more."""
     try:
@@ -49,7 +59,7 @@ def exit_status_for(exc: BaseException) -> int | None:
         _silence_stdout()
         return EXIT_BROKEN_PIPE
     if isinstance(exc, OSError):
-        print(os_error_line(exc), file=sys.stderr)
+        print(one_line(os_error_line(exc)), file=sys.stderr)
         return EXIT_BAD_INPUT
     if isinstance(exc, UnicodeDecodeError):
         print(f"error: input is not UTF-8 text ({exc.reason} at byte {exc.start})",
