@@ -54,3 +54,37 @@ def test_missing_record_and_record_of_another_key(tmp_path):
     write_record(tmp_path, _record(other))
     record_path(tmp_path, other).rename(record_path(tmp_path, key))
     assert read_record(tmp_path, key) is None  # a record stored under the wrong name
+
+
+def test_check_record_says_why_a_record_is_unusable(tmp_path):
+    from skisim.studies.cache import check_record
+
+    key = case_key("pressure", CONFIG, "0.1.0")
+    assert check_record(tmp_path, key) == (None, None)  # missing: nothing to report
+    path = write_record(tmp_path, _record(key))
+    assert check_record(tmp_path, key) == (_record(key), None)
+    text = path.read_text()
+    path.write_text(text[:-5])
+    assert check_record(tmp_path, key)[1].startswith("truncated")
+    path.write_text(text.replace("0.01", "0.02"))
+    assert check_record(tmp_path, key)[1].startswith("checksum mismatch")
+    path.write_bytes(b"\xff\xfe")
+    assert check_record(tmp_path, key)[1].startswith("unreadable")
+    other = case_key("turn", CONFIG, "0.1.0")
+    write_record(tmp_path, _record(other))
+    path.write_text(record_path(tmp_path, other).read_text())
+    assert check_record(tmp_path, key)[1] == "holds another case's record"
+
+
+def test_store_record_writes_the_fields_first_and_checksums_them(tmp_path):
+    import xarray as xr
+
+    from skisim.studies.cache import fields_intact, fields_path, store_record
+
+    key = case_key("pressure", CONFIG, "0.1.0")
+    stored = store_record(tmp_path, {**_record(key), "_fields": xr.Dataset({"p": ("x", [1.0])})})
+    assert "_fields" not in stored and stored["skisim_version"]
+    assert read_record(tmp_path, key) == stored
+    assert fields_intact(tmp_path, stored)
+    fields_path(tmp_path, key).write_bytes(b"damaged")
+    assert not fields_intact(tmp_path, stored)
