@@ -120,21 +120,36 @@ def atomic_path(target: str | os.PathLike, *, fsync: bool = True) -> Iterator[Pa
 
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes, *, fsync: bool = True) -> Path:
-    """Write ``data`` to ``path`` atomically (see :func:`atomic_path`); return the path."""
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_path`); return the path.
+
+    The same steps as :func:`atomic_path` on the one open descriptor of the temporary file
+    (fewer system calls: the cache writes one small file per case).
+    """
     path = Path(path)
-    with atomic_path(path, fsync=fsync) as tmp:
-        tmp.write_bytes(data)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
+                                suffix=path.suffix or ".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            if hasattr(os, "fchmod"):  # POSIX
+                os.fchmod(handle.fileno(), _file_mode())
+            if fsync:
+                os.fsync(handle.fileno())
+        os.replace(name, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(name)
+        raise
+    if fsync:
+        _fsync_directory(path.parent)
     return path
 
 
-def atomic_write_text(path: str | os.PathLike, text: str, *, fsync: bool = True,
-                      newline: str | None = None) -> Path:
+def atomic_write_text(path: str | os.PathLike, text: str, *, fsync: bool = True) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically (see :func:`atomic_path`); return the path."""
-    path = Path(path)
-    with atomic_path(path, fsync=fsync) as tmp, open(tmp, "w", encoding="utf-8",
-                                                      newline=newline) as handle:
-        handle.write(text)
-    return path
+    return atomic_write_bytes(path, text.encode("utf-8"), fsync=fsync)
 
 
 def check_out_dir(path: str | os.PathLike | None, option: str = "--out") -> Path | None:
