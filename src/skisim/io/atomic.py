@@ -71,6 +71,37 @@ def _fsync_directory(directory: Path) -> None:
 
 
 @contextlib.contextmanager
+def _staged(target: Path, fsync: bool, reopen: bool) -> Iterator[tuple[int, str]]:
+    """A new temporary file beside ``target`` as (open descriptor, name); on success it gets the
+    umask's permissions, is fsync-ed (through the descriptor, or reopened by name when the body
+    wrote it by name) and replaces ``target``; on failure it is removed."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
+                                suffix=target.suffix or ".tmp")
+    try:
+        try:
+            yield fd, name
+            if reopen:  # the body may have replaced the file by name: sync what is there now
+                os.close(fd)
+                fd = -1
+                fd = os.open(name, os.O_RDWR)
+            if hasattr(os, "fchmod"):  # POSIX
+                os.fchmod(fd, _file_mode())
+            if fsync:
+                os.fsync(fd)
+        finally:
+            if fd >= 0:
+                os.close(fd)
+        os.replace(name, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(name)
+        raise
+    if fsync:
+        _fsync_directory(target.parent)
+
+
+@contextlib.contextmanager
 def atomic_path(target: str | os.PathLike, *, fsync: bool = True) -> Iterator[Path]:
     """A temporary path to write ``target`` to; on success it replaces ``target`` atomically.
 
@@ -98,52 +129,21 @@ def atomic_path(target: str | os.PathLike, *, fsync: bool = True) -> Iterator[Pa
     >>> with atomic_path(out / "figure.png") as tmp:   # doctest: +SKIP
     ...     fig.savefig(tmp)
     """
-    target = Path(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
-                                suffix=target.suffix or ".tmp")
-    os.close(fd)
-    tmp = Path(name)
-    try:
-        yield tmp
-        os.chmod(tmp, _file_mode())
-        if fsync:
-            with open(tmp, "rb+") as handle:
-                os.fsync(handle.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    if fsync:
-        _fsync_directory(target.parent)
+    with _staged(Path(target), fsync, reopen=True) as (_fd, name):
+        yield Path(name)
 
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes, *, fsync: bool = True) -> Path:
     """Write ``data`` to ``path`` atomically (see :func:`atomic_path`); return the path.
 
-    The same steps as :func:`atomic_path` on the one open descriptor of the temporary file
-    (fewer system calls: the cache writes one small file per case).
+    Written through the temporary file's one descriptor (fewer system calls than
+    :func:`atomic_path`: the cache writes one small file per case).
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
-                                suffix=path.suffix or ".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            if hasattr(os, "fchmod"):  # POSIX
-                os.fchmod(handle.fileno(), _file_mode())
-            if fsync:
-                os.fsync(handle.fileno())
-        os.replace(name, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(name)
-        raise
-    if fsync:
-        _fsync_directory(path.parent)
+    with _staged(path, fsync, reopen=False) as (fd, _name):
+        view = memoryview(data)
+        while view:
+            view = view[os.write(fd, view):]
     return path
 
 
