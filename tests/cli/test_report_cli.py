@@ -31,7 +31,8 @@ def small_study(tmp_path_factory):
     study.write_text(f'command = "pressure"\nbase = "{EXAMPLES / "seed000_pressure.toml"}"\n'
                      'name = "fz-only"\n[axes]\n"load.Fz" = [1500, 2000, 2500, -500]\n')
     out = folder / "out"
-    assert main(["study", str(study), "--out", str(out), "--workers", "0", "--no-progress"]) == 0
+    # the case with Fz < 0 fails: exit 3 (some cases failed), every result written
+    assert main(["study", str(study), "--out", str(out), "--workers", "0", "--no-progress"]) == 3
     return out
 
 

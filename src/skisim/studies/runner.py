@@ -36,7 +36,6 @@ from .cache import (
     check_record,
     fields_intact,
     fields_path,
-    read_record,
     record_path,
     store_record,
 )
@@ -260,6 +259,10 @@ def _run_locked(study, out: Path, configs, keys, hook, started, version, *, keep
             records[key] = record
         else:
             todo[key] = cfg
+            if record is not None or problem is not None:
+                # a damaged record, or a failure to retry: gone, so that a record on disk
+                # always means a finished case (see the count after an interruption)
+                record_path(cache_dir, key).unlink(missing_ok=True)
     n_unique = len(records) + len(todo)
     n_cached = len(records)
 
@@ -294,7 +297,9 @@ def _run_locked(study, out: Path, configs, keys, hook, started, version, *, keep
     except (KeyboardInterrupt, StudyInterrupted) as exc:
         backend.close(interrupted=True)  # at once: running batches stored their finished cases
         closed = True
-        done = sum(read_record(cache_dir, k) is not None for k in {*records, *todo})
+        # records appear atomically: one that exists is complete (a stat each, not a read)
+        done = len(records) + sum(record_path(cache_dir, k).is_file()
+                                  for k in todo if k not in records)
         remaining = n_unique - done
         message = (f"study {study.name!r} interrupted: {done} of {n_unique} cases "
                    f"done, {remaining} left; run the same command again to resume")
