@@ -73,7 +73,7 @@ def test_failures_are_listed_in_the_summary(tmp_path, capsys):
     out = capsys.readouterr().out
     with xr.open_dataset(tmp_path / "o" / "study.nc") as ds:
         status = list(ds["case_status"].values)
-    assert code == 0
+    assert code == 3  # some cases failed: documented in docs/studies.md
     assert status == ["ok", "failed"]
     assert "Failed cases (1):" in out and "case 1 (load.Fz=-500)" in out
 

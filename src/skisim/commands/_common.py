@@ -113,10 +113,11 @@ def config_from_args(args: argparse.Namespace, command: str | None = None,
 def check_out(args: argparse.Namespace, option: str = "--out") -> Path | None:
     """Check ``args.out`` before any work: an existing file, an uncreatable or unwritable folder
     is a SpecError naming ``--out`` (exit 2) now, not a traceback after a long simulation.
-    Returns the folder (created) or None when no ``--out`` was given."""
+    Nothing is created yet (bad input found later leaves no empty folder behind). Returns the
+    folder or None when no ``--out`` was given."""
     from skisim.io.atomic import check_out_dir
 
-    return check_out_dir(getattr(args, "out", None), option)
+    return check_out_dir(getattr(args, "out", None), option, create=False)
 
 
 def to_jsonable(obj):

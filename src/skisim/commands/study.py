@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -21,7 +22,10 @@ def register(subparsers):
                     "config keys; see docs/studies.md) or of a built-in study "
                     "(seed001-table1). Finished cases are cached in OUT/cases/: running the "
                     "same command again skips them and resumes an interrupted study. OUT gets "
-                    "study.nc (one Dataset over 'case') and study.csv (one row per case).")
+                    "study.nc (one Dataset over 'case') and study.csv (one row per case); it "
+                    "is locked while the study runs (a second run into it exits 2). Exit "
+                    "status: 0 all cases ok, 3 some cases failed (all results written), 2 bad "
+                    "input, 1 a lost worker or cluster, 130 Ctrl-C (finished cases kept).")
     parser.add_argument("study", metavar="STUDY",
                         help="study file (TOML) or the name of a built-in study")
     _common.add_set_option(parser)
@@ -93,7 +97,8 @@ def run(args) -> int:
     _check_options(args)
     study = load_study(args.study)
     out = Path(args.out) if args.out else Path("out") / study.name
-    _common.out_dir(out)  # an existing file or an unwritable path: exit 2 before anything runs
+    # an existing file or an unwritable path: exit 2 before anything runs (created by the run)
+    _common.check_out(argparse.Namespace(out=out))
     try:
         result = run_study(study, out, workers=args.workers, scheduler=args.scheduler,
                            overrides=tuple(args.overrides or ()), batch_size=args.batch_size,

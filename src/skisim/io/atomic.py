@@ -152,7 +152,8 @@ def atomic_write_text(path: str | os.PathLike, text: str, *, fsync: bool = True)
     return atomic_write_bytes(path, text.encode("utf-8"), fsync=fsync)
 
 
-def check_out_dir(path: str | os.PathLike | None, option: str = "--out") -> Path | None:
+def check_out_dir(path: str | os.PathLike | None, option: str = "--out", *,
+                  create: bool = True) -> Path | None:
     """Make sure ``path`` is (or can be made) a writable directory, before any work is done.
 
     Parameters
@@ -161,11 +162,14 @@ def check_out_dir(path: str | os.PathLike | None, option: str = "--out") -> Path
         The output folder of a command (None: no output, nothing checked).
     option : str
         The option's name for the error message.
+    create : bool
+        Create the folder (default). With False nothing is written: a missing folder is checked
+        by its nearest existing parent, which must be a writable directory.
 
     Returns
     -------
     pathlib.Path or None
-        The folder, created if it was missing.
+        The folder (created if it was missing and ``create``).
 
     Raises
     ------
@@ -177,6 +181,17 @@ def check_out_dir(path: str | os.PathLike | None, option: str = "--out") -> Path
     folder = Path(path)
     if folder.exists() and not folder.is_dir():
         raise SpecError(option, str(path), "is an existing file, not a directory")
+    if not create:
+        parent = folder.absolute()
+        while not parent.exists():
+            parent = parent.parent
+        if not parent.is_dir():
+            raise SpecError(option, str(path), f"cannot create the directory: {parent} is a "
+                            "file")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise SpecError(option, str(path), f"cannot write into {parent} (permission "
+                            "denied)")
+        return folder
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except FileExistsError:
