@@ -127,12 +127,21 @@ def main(argv: list[str] | None = None) -> int:
         if _is_spec_error(exc):
             if debug:
                 raise
-            print(f"error: {exc}", file=sys.stderr)
+            from skisim.commands._errors import one_line
+
+            print(f"error: {one_line(exc)}", file=sys.stderr)  # user text with a newline: escaped
             return 2
         if _is_solver_error(exc) and not debug:
-            print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr)
+            from skisim.commands._errors import one_line
+
+            print(f"error: {type(exc).__name__}: {one_line(exc)}", file=sys.stderr)
             return 1
-        raise
+        from skisim.commands._errors import exit_status_for  # OS errors: one line, exit 2
+
+        status = None if debug else exit_status_for(exc)
+        if status is None:
+            raise
+        return status
 
 
 if __name__ == "__main__":

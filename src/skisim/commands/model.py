@@ -42,14 +42,14 @@ def mjcf_counts(xml: str) -> dict:
 def run(args) -> int:
     import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
     from skisim import api
+    from skisim.io.atomic import atomic_write_text
 
     cfg = _common.config_from_args(args, command="model")
     xml = api.mjcf(cfg)
     summary = {**mjcf_counts(xml), "bytes": len(xml)}
     if args.mjcf:
         path = Path(args.mjcf)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(xml)
+        atomic_write_text(path, xml)
         if args.json:
             _common.emit_json({"mjcf_path": str(path), **summary})
         else:

@@ -75,6 +75,7 @@ def describe_ski(cfg: dict, out=None, plot: bool = True, json_output: bool = Fal
 
 
 def run(args) -> int:
+    _common.check_out(args)
     cfg = _common.config_from_args(args)
     # a --json run is for scripts: it writes nothing into the current directory unasked
     out = args.out if args.out is not None else (None if args.json else ".")

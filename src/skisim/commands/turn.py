@@ -162,6 +162,7 @@ def write_sequence_results(summary: dict, ds, ski, out) -> list:
 def run(args) -> int:
     import skisim.io.dynamics_config  # noqa: F401  (registers [scenario] etc. before --set)
 
+    _common.check_out(args)  # before a long simulation, not after
     cfg = _common.config_from_args(args, command="turn")
     summary, ds = run_timed(cfg, getattr(args, "started", None),
                             progress=cfg["scenario"]["duration"] > 2.0)
