@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from skisim.data import ski_preset
+from skisim.construction import ski_preset
 from skisim.dynamics import kernel as kn
 from skisim.dynamics.skier import simulate_sequence
 from skisim.specs import Snow

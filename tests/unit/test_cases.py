@@ -58,7 +58,8 @@ PRESSURE = {'edge_angle_deg': 57.99999999999993,
     'scaled_residual': 8.30403741399131e-12}
 
 #: examples/seed001_sledge.toml with scenario.duration = 0.3
-SLEDGE = {'turn_radius_m': 5.5374259837979665,
+SLEDGE = {'turn_fit_partial': True,    # 0.3 s: the fit covers less than the quarter circle
+    'turn_radius_m': 5.5374259837979665,
     'turn_fit_rms_m': 0.00030702535735446844,
     'turn_fit_max_m': 0.0006068189905379384,
     'turn_centre_x_m': -3.4778340156553322,
@@ -108,16 +109,12 @@ SLEDGE_SOFT = {'turn_radius_m': 5.099293593360291,
     'skidding_ratio': 0.5848473961137676}
 
 #: examples/seed002_sequence.toml with scenario.duration = 0.4
-SKIER = {'turns': [{'index': 1,
-               'direction': 'left',
-               'completed': False,
-               't_start_s': 0.010199999999999999,
-               't_end_s': 0.3999000000000082,
-               'mean_radius_m': NAN,
-               'max_deviation_m': NAN,
-               'beta_range_deg': [NAN, NAN],
-               'speed_start_m_s': 6.010466222770992,
-               'speed_end_m_s': 6.306234898897745}],
+#: (complete turns only since the dynamics rework: the first turn, cut short at 0.4 s, is listed
+#: under incomplete_turns with no turn measure)
+SKIER = {'turns': [],
+    'incomplete_turns': [{'index': 1, 'direction': 'left', 't_start_s': 0.010199999999999999,
+                          't_end_s': 0.3999000000000082,
+                          'beta_reached_deg': 58.503114409390946}],
     'turn_count': 0,
     'fall_line_distance_m': 2.067248576854251,
     'penetration_range_m': [NAN, NAN],
