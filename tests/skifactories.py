@@ -63,7 +63,7 @@ def demo_ski(length=1.70, sidecut_radius=12.5, name="demo170") -> Ski:
 
     Plan form: contact points at 0.12 m and 1.58 m, sidecut of radius ``sidecut_radius``
     between them, tail/tip tapering to the ends. EI 45 -> 420 -> 45 N m^2, GJ 30 -> 260 N m^2
-    (DESIGN.md section 6 magnitudes), 1.15 kg/m, 15 mm thick, no camber.
+    (docs/architecture.md, Default data magnitudes), 1.15 kg/m, 15 mm thick, no camber.
     """
     xi = np.linspace(0.0, length, 171)
     tail, shovel = 0.12, length - 0.12

@@ -87,7 +87,7 @@ def test_fd_homogeneous_rectangle_matches_saint_venant():
 def test_thin_strip_overestimates_the_sandwich_and_is_the_wide_limit():
     series = layered_rectangle_gj([WAIST_B], [WAIST_T], [WAIST_G])[0]
     strip = thin_strip_gj([WAIST_B], [WAIST_T], [WAIST_G])[0]
-    # DESIGN.md: the thin-strip formula overestimates by 40-60 % at ski widths (soft core,
+    # the design notes: the thin-strip formula overestimates by 40-60 % at ski widths (soft core,
     # stiff skins); measured here +60 % on the xt165 waist
     assert 1.4 < strip / series < 1.65
     ratios = [thin_strip_gj([f * WAIST_B], [WAIST_T], [WAIST_G])[0] / layered_rectangle_gj(

@@ -47,7 +47,7 @@ def test_ski_without_config_is_the_default_preset(cli):
     assert status == 0
     summary = json.loads(out)
     assert summary["name"] == "xt165"
-    # DESIGN.md section 6: projected length 1.65 m and sidecut radius 12.5 m (plan form data)
+    # the design notes: projected length 1.65 m and sidecut radius 12.5 m (plan form data)
     assert summary["length_m"] == pytest.approx(1.65, rel=1e-9)
     assert summary["sidecut_radius_m"] == pytest.approx(12.5, rel=0.01)  # 3-point circle
 

@@ -30,7 +30,7 @@ def test_fit_circle_recovers_a_noisy_arc():
                                                    (55, 7.17, 6.22)])
 def test_howe_radii_reproduce_seed001_table1(theta_deg, r_h0, r_h4):
     theta = math.radians(theta_deg)
-    # seed 001's ski: r_s = 12.5 m, sidecut depth 21.3 mm (DESIGN.md section 6)
+    # seed 001's ski: r_s = 12.5 m, sidecut depth 21.3 mm (docs/architecture.md, Default data)
     assert howe_radius(12.5, theta) == pytest.approx(r_h0, abs=0.006)    # table rounding
     assert howe_radius(12.5, theta, 0.004, 0.0213) == pytest.approx(r_h4, abs=0.01)
 

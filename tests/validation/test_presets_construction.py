@@ -1,6 +1,6 @@
-"""Ski presets against DESIGN.md section 6 and seed 001/002 geometry.
+"""Ski presets against the design notes and seed 001/002 geometry.
 
-DESIGN.md's figures come from an independent transformed-section calculation of the same layup
+the design notes' figures come from an independent transformed-section calculation of the same layup
 ("within a few %"). Where this model's honest numbers differ, the test says by how much and why.
 """
 
@@ -34,11 +34,11 @@ def summary(xt165):
 
 def test_xt165_sidecut_radius_is_seed002s(xt165):
     plan = ski_preset_construction("xt165").planform
-    # brief: 12.5 m to 0.5 %; the mm-rounded widths of DESIGN.md give 12.505 m
+    # brief: 12.5 m to 0.5 %; the mm-rounded widths of the design notes give 12.505 m
     assert sidecut_radius(plan) == pytest.approx(12.5, rel=5e-3)
     assert xt165.sidecut_radius == pytest.approx(12.5, rel=5e-3)
     assert xt165.contact_length == pytest.approx(1.475, abs=1e-12)
-    # DESIGN.md's "sidecut depth 21.8 mm" is the sagitta of the arc (largest distance from the
+    # the design notes' "sidecut depth 21.8 mm" is the sagitta of the arc (largest distance from the
     # chord), and so is Ski.sidecut_depth (from the width table: 2e-5 m of interpolation)
     assert sidecut_sagitta(plan) == pytest.approx(0.0218, abs=1e-4)
     assert xt165.sidecut_depth == pytest.approx(sidecut_sagitta(plan), abs=2e-5)
@@ -47,17 +47,17 @@ def test_xt165_sidecut_radius_is_seed002s(xt165):
 
 
 def test_xt165_mass_and_cog_match_design(summary):
-    # DESIGN.md: 1.93 kg, CoG 0.85 m from the tail; measured 1.938 kg, 0.8486 m. 1 %: the
+    # the design notes: 1.93 kg, CoG 0.85 m from the tail; measured 1.938 kg, 0.8486 m. 1 %: the
     # figures are given to 3 and 2 digits
     assert summary["mass_kg"] == pytest.approx(1.93, rel=1e-2)
     assert summary["cog_xi_m"] == pytest.approx(0.85, rel=1e-2)
 
 
 def test_xt165_waist_stiffness_matches_design(summary):
-    # DESIGN.md: EI about 420, GJ about 265 N m^2 "within a few %". Measured EI 417.5 (-0.6 %).
+    # design notes: EI about 420, GJ about 265 N m^2 "within a few %". Measured EI 417.5 (-0.6 %).
     assert summary["EI_waist_Nm2"] == pytest.approx(420.0, rel=0.03)
     # GJ: 272.0 with the steel edges and ABS sidewalls (2-D Prandtl factor 1.046), 259.9 from
-    # the full-width layered series alone; DESIGN.md's 265 lies between the two (+2.6 % / -1.9 %)
+    # the full-width layered series alone; the notes' 265 lies between the two (+2.6 % / -1.9 %)
     assert summary["GJ_waist_Nm2"] == pytest.approx(265.0, rel=0.04)
     assert summary["GJ_waist_Nm2"] == pytest.approx(272.0, rel=2e-3)     # our documented value
 
@@ -66,7 +66,7 @@ def test_xt165_contact_region_stiffness(xt165):
     tail = (xt165.interp("EI", xt165.tail_contact_xi), xt165.interp("GJ", xt165.tail_contact_xi))
     shovel = (xt165.interp("EI", xt165.shovel_contact_xi),
               xt165.interp("GJ", xt165.shovel_contact_xi))
-    # DESIGN.md: EI 40-55, GJ 30-48 N m^2 near the contact points. Measured: tail contact
+    # the design notes: EI 40-55, GJ 30-48 N m^2 near the contact points. Measured: tail contact
     # EI 40.0, GJ 32.9; shovel contact EI 53.2, GJ 46.8. The tail contact sits at the lower
     # end of the EI range (its section is 6.6 mm thick and 102 mm wide; with the core's 1.2 mm
     # reached at the tail contact instead of the tail end it would be 39.3): allow the range
@@ -81,8 +81,8 @@ def test_one_titanal_variant_ratios(summary):
     one = ski_summary(ski_preset("xt165_1ti"))
     ei_ratio = one["EI_waist_Nm2"] / summary["EI_waist_Nm2"]
     gj_ratio = one["GJ_waist_Nm2"] / summary["GJ_waist_Nm2"]
-    # DESIGN.md: about 0.75x EI and 0.68x GJ. With the upper titanal replaced by glass
-    # laminate we get 0.749 and 0.652: GJ 4 % lower than DESIGN's figure (its torsion method is
+    # the design notes: about 0.75x EI and 0.68x GJ. With the upper titanal replaced by glass
+    # laminate we get 0.749 and 0.652: GJ 4 % below the notes' figure (its torsion method is
     # not stated; removing the sheet without replacement gives 0.56 / 0.46 instead)
     assert ei_ratio == pytest.approx(0.75, rel=0.02)
     assert gj_ratio == pytest.approx(0.68, rel=0.05)
@@ -95,7 +95,7 @@ def test_carver170_geometry_is_seed001s():
     assert ski.length == pytest.approx(1.70)
     assert ski.contact_length == pytest.approx(1.46, abs=1e-12)
     assert ski.sidecut_radius == pytest.approx(12.5, rel=1e-3)
-    # DESIGN.md: sidecut depth about 21.3 mm (the sagitta c^2 / (8 r) for c = 1.46 m)
+    # the design notes: sidecut depth about 21.3 mm (the sagitta c^2 / (8 r) for c = 1.46 m)
     assert sidecut_sagitta(plan) == pytest.approx(0.0213, abs=1e-4)
 
 

@@ -6,7 +6,7 @@ length the statics' normal force k e^2 / (2 sin theta) has the component k e^2 /
 normal to the snow, exactly H V with V = e^2 / (2 tan theta). The presets therefore set k = H.
 
 No seed gives k for seed 000's "hard snow". The choice below: published hardness values for
-groomed slopes span H = 0.04 to 90 N/mm^3 (penetration tests quoted in DESIGN.md section 6 from
+groomed slopes span H = 0.04 to 90 N/mm^3 (penetration tests quoted in the design notes from
 the Innsbruck group's snow measurements); seed 002 calls H = 0.01 N/mm^3 "quite soft". We take
 decade steps: "soft" = 0.01 N/mm^3 (seed 002), "medium" = 0.1 N/mm^3 (the low end of groomed
 slopes), "hard" = 1 N/mm^3 (near the geometric centre, 1.9 N/mm^3, of the published range).

@@ -1,6 +1,6 @@
 """The compiled stepping loop: MuJoCo's C step functions called from numba.
 
-A time step is ``mj_step1`` -> snow kernel -> ``mj_step2`` (DESIGN.md section 5). Driven from
+A time step is ``mj_step1`` -> snow kernel -> ``mj_step2`` (docs/theory/dynamics.md). Driven from
 Python, each step crosses the interpreter three times (two bindings calls and one numba dispatch
 with a dozen array arguments); for the skier, whose per-step function takes 25 arguments, that
 costs about a quarter of the step. Here the whole loop of ``n`` steps runs inside one numba

@@ -1,6 +1,6 @@
 """MuJoCo model of segmented skis and the seed-001 sledge, built with ``mujoco.MjSpec``.
 
-World frame = slope frame (DESIGN.md section 4): x down the fall line, y across, z normal to
+World frame = slope frame (docs/architecture.md): x down the fall line, y across, z normal to
 the snow surface (z = 0), gravity (g sin alpha, 0, -g cos alpha). Each ski is a chain of rigid
 segments; each body frame has its origin on the base centre line at the segment's mid-length,
 x towards the tip, y towards the left edge (+eta), z normal to the base into the ski (zeta).

@@ -3,7 +3,7 @@
 One step is ``mj_step1`` -> one kernel call (reads ``xpos``, ``xmat``, ``xipos``, ``cvel``,
 ``subtree_com``; writes each body's snow wrench) -> the wrenches' generalised forces into
 ``qfrc_applied`` (``kernel.get_numba_projection``; MuJoCo's own ``xfrc_applied`` path builds a
-Jacobian per body and cost a fifth of the step) -> ``mj_step2`` (DESIGN.md section 5). The
+Jacobian per body and cost a fifth of the step) -> ``mj_step2`` (docs/theory/dynamics.md). The
 numpy reference path writes ``xfrc_applied`` and lets MuJoCo project, which is the check of
 the projection (``tests/unit/test_engine_loop.py``).
 """

@@ -206,7 +206,7 @@ class DynamicsSolver:
     Parameters
     ----------
     timestep : float
-        MuJoCo time step (DESIGN.md section 5: 2e-4 s, stable to about 3.5e-4 s). [s]
+        MuJoCo time step (docs/theory/dynamics.md: 2e-4 s, stable to about 3.5e-4 s). [s]
     integrator : str
         MuJoCo integrator: "euler" (default), "implicitfast" or "implicit". With joint damping
         as the only velocity-dependent force, MuJoCo's Euler integrates it implicitly exactly
