@@ -24,6 +24,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+from timing import median_time
 
 import skisim
 from skisim.specs import GRAVITY, Snow, StaticLoad
@@ -71,15 +72,6 @@ class EinsumProblem(StaticProblem):
               - np.einsum("eq,eqa,eqb->eab", W * s["dT_da"] * cos, Nt, Nb)
               - np.einsum("eq,eqa,eqb->eab", W * (s["dT_da"] * da + s["dT_db"] * cos), Nt, Nt))
         return m.stiffness_band + m.assemble_band(Je)
-
-
-def median_time(func, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def seed_case() -> None:

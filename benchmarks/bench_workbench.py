@@ -10,9 +10,9 @@ times of a few repeats, measured after one warm-up call (numba compilation exclu
 
 from __future__ import annotations
 
-import statistics
-import time
 from pathlib import Path
+
+from timing import median_time
 
 import skisim
 from skisim.commands.calibrate import read_measurements
@@ -23,25 +23,15 @@ from skisim.workbench.carve import carving_curve
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
-def median_time(func, repeat: int) -> float:
-    func()  # warm-up (caches, compilation)
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
 def main() -> None:
     ski = skisim.ski_preset("xt165")
     snow = skisim.snow_preset("hard")
     geometry = bench_geometry(ski)
     data, rows = read_measurements(EXAMPLES / "measurements_synthetic.csv")
-    t_bench = median_time(lambda: bench_tests(ski, geometry), 20)
-    t_lines = median_time(lambda: bench_lines(ski, geometry), 10)
-    t_calibrate = median_time(lambda: calibrate(data, ski, geometry, rows=rows), 3)
-    t_carve = median_time(lambda: carving_curve(ski, snow, 2000.0, 20.0), 3)
+    t_bench = median_time(lambda: bench_tests(ski, geometry), 20, warm_up=True)
+    t_lines = median_time(lambda: bench_lines(ski, geometry), 10, warm_up=True)
+    t_calibrate = median_time(lambda: calibrate(data, ski, geometry, rows=rows), 3, warm_up=True)
+    t_carve = median_time(lambda: carving_curve(ski, snow, 2000.0, 20.0), 3, warm_up=True)
     print("xt165, default [bench], hard snow, Fz = 2 kN, My = 20 N m (median wall times)")
     print(f"  five bench tests            : {t_bench * 1e3:8.2f} ms  (goal < 50 ms)")
     print(f"  five lines at {ski.xi.size} stations  : {t_lines * 1e3:8.2f} ms")
