@@ -119,8 +119,23 @@ class UnitError(ValueError):
 
 @functools.cache
 def _registry():
-    """skisim's pint UnitRegistry, built once per process on the first unit string."""
-    import pint
+    """skisim's pint UnitRegistry, built once per process on the first unit string.
+
+    pint's compatibility module imports dask (if installed) to support dask arrays, about 0.2 s
+    here; skisim converts plain floats only, so while pint is first imported ``dask`` is hidden
+    from it (a ``None`` entry in ``sys.modules`` makes ``import dask`` fail, the documented way to
+    block an import). A dask already imported (a study) is left as it is.
+    """
+    import sys
+
+    hide_dask = "pint" not in sys.modules and "dask" not in sys.modules
+    if hide_dask:
+        sys.modules["dask"] = None
+    try:
+        import pint
+    finally:
+        if hide_dask:
+            del sys.modules["dask"]
 
     registry = pint.UnitRegistry(None, cache_folder=None)
     for line in _DEFINITIONS.strip().splitlines():
