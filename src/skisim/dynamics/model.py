@@ -36,7 +36,7 @@ def segment_boundaries(ski: Ski, segments: int, layout: str = "equal") -> np.nda
         return np.linspace(0.0, L, segments + 1)
     if layout == "shovel":
         return np.r_[np.linspace(0.0, ski.shovel_contact_xi, segments), L]
-    raise SpecError("solver.segment_layout", layout, "must be 'equal' or 'shovel'")
+    raise SpecError("dynamics.segment_layout", layout, "must be 'equal' or 'shovel'")
 
 
 def _mean_over(ski: Ski, name: str, a: float, b: float, n: int = 33) -> float:

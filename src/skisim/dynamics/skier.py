@@ -144,7 +144,7 @@ def build_skier(ski: Ski, skier: Skier, inclination: float, solver: DynamicsSolv
     if binding not in ("free", "rigid"):
         raise SpecError("skier.binding", binding, "must be 'free' or 'rigid'")
     if constraint_solver not in ("pgs", "cg", "newton"):
-        raise SpecError("solver.constraint_solver", constraint_solver,
+        raise SpecError("dynamics.constraint_solver", constraint_solver,
                         "must be 'pgs', 'cg' or 'newton'")
     a = inclination
     spec = _new_spec(solver, (GRAVITY * math.sin(a), 0.0, -GRAVITY * math.cos(a)))

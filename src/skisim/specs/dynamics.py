@@ -250,23 +250,23 @@ class DynamicsSolver:
     max_speed: float = 100.0
 
     def __post_init__(self):
-        object.__setattr__(self, "timestep", _pos("solver.timestep", self.timestep))
+        object.__setattr__(self, "timestep", _pos("dynamics.timestep", self.timestep))
         if self.integrator not in ("implicitfast", "implicit", "euler"):
-            raise SpecError("solver.integrator", self.integrator,
+            raise SpecError("dynamics.integrator", self.integrator,
                             "must be 'implicitfast', 'implicit' or 'euler'")
         n = int(self.segments)
         if n < 2 or n != self.segments:
-            raise SpecError("solver.segments", self.segments, "must be an integer >= 2")
+            raise SpecError("dynamics.segments", self.segments, "must be an integer >= 2")
         object.__setattr__(self, "segments", n)
         if self.segment_layout not in ("equal", "shovel"):
-            raise SpecError("solver.segment_layout", self.segment_layout,
+            raise SpecError("dynamics.segment_layout", self.segment_layout,
                             "must be 'equal' or 'shovel'")
         for name in ("joint_damping_ratio", "settle_time", "settle_damping",
                      "settle_joint_damping_factor"):
-            object.__setattr__(self, name, _pos(f"solver.{name}", getattr(self, name), True))
+            object.__setattr__(self, name, _pos(f"dynamics.{name}", getattr(self, name), True))
         object.__setattr__(self, "record_interval",
-                           _pos("solver.record_interval", self.record_interval))
+                           _pos("dynamics.record_interval", self.record_interval))
         if self.kernel not in ("numba", "numpy"):
-            raise SpecError("solver.kernel", self.kernel, "must be 'numba' or 'numpy'")
+            raise SpecError("dynamics.kernel", self.kernel, "must be 'numba' or 'numpy'")
         object.__setattr__(self, "check_interval", max(1, int(self.check_interval)))
-        object.__setattr__(self, "max_speed", _pos("solver.max_speed", self.max_speed))
+        object.__setattr__(self, "max_speed", _pos("dynamics.max_speed", self.max_speed))
