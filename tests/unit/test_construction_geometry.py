@@ -9,11 +9,11 @@ from skisim.construction import (
     core_thickness,
     half_width,
     sidecut_circle,
-    sidecut_depth,
     sidecut_radius,
     sidecut_sagitta,
     ski_preset_construction,
     stations,
+    waist_sidecut_depth,
     width,
 )
 from skisim.specs.construction import CamberProfile, CoreProfile, PlanForm
@@ -75,7 +75,7 @@ def test_ski_tables_agree_with_planform_geometry(xt165, n_stations):
     # Ski.sidecut_depth is the sagitta (largest distance inside the chord), taken from the
     # linearly interpolated width table: 41 stations leave ~1e-5 m of chord error
     assert ski.sidecut_depth == pytest.approx(sidecut_sagitta(p), abs=3e-5)
-    assert sidecut_depth(p) < ski.sidecut_depth  # the waist is not the deepest point
+    assert waist_sidecut_depth(p) < ski.sidecut_depth  # the waist is not the deepest point
 
 
 def test_stations_include_key_points_and_are_increasing(xt165):

@@ -19,9 +19,9 @@ from .planform import (
     contact_length,
     half_width,
     sidecut_circle,
-    sidecut_depth,
     sidecut_radius,
     sidecut_sagitta,
+    waist_sidecut_depth,
     width,
 )
 from .presets import packaged_materials, ski_preset, ski_preset_construction
@@ -53,7 +53,6 @@ __all__ = [
     "section_properties",
     "section_tables",
     "sidecut_circle",
-    "sidecut_depth",
     "sidecut_radius",
     "sidecut_sagitta",
     "ski_inertia",
@@ -62,5 +61,6 @@ __all__ = [
     "ski_summary",
     "stations",
     "thin_strip_gj",
+    "waist_sidecut_depth",
     "width",
 ]

@@ -104,7 +104,7 @@ def sidecut_radius(planform: PlanForm) -> float:
     return sidecut_circle(planform)[2]
 
 
-def sidecut_depth(planform: PlanForm) -> float:
+def waist_sidecut_depth(planform: PlanForm) -> float:
     """Sidecut depth at the waist: the chord through the contact-point edges minus the waist
     half-width, measured across the ski at ``waist_xi``; :attr:`skisim.specs.Ski.sidecut_depth`
     is the sagitta instead (:func:`sidecut_sagitta`), the s of Howe's formula. [m]"""
@@ -121,7 +121,7 @@ def sidecut_sagitta(planform: PlanForm) -> float:
     Notes
     -----
     This is the depth s of the closed form r_s = c^2 / (8 s) + s / 2. For an asymmetric plan
-    form (shovel wider than tail) it is slightly larger than :func:`sidecut_depth`, which is
+    form (shovel wider than tail) it is slightly larger than :func:`waist_sidecut_depth`, which is
     measured at the waist: 21.8 mm vs 21.5 mm for xt165.
     """
     ht, hs = contact_half_widths(planform)
