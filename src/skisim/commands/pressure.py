@@ -20,6 +20,8 @@ _ROWS = (
     ("carved_radius_m", "carved radius (projected edge)", 1.0, "m"),
     ("howe_radius_m", "Howe radius r_s cos(theta)", 1.0, "m"),
     ("k_N_m3", "snow k", 1.0, "N/m^3"),
+    ("certified", "certified (equilibrium from the output fields)", None, ""),
+    ("equilibrium_error", "largest relative equilibrium error", 1.0, ""),
     ("iterations", "Newton iterations", 1, ""),
     ("solve_time_s", "solve time", 1e3, "ms"),
 )
