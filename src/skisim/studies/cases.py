@@ -25,7 +25,7 @@ def run_case(command: str, config: dict) -> dict:
     """
     from skisim import api
 
-    summary, _dataset = api.run(command, config)
+    summary, _dataset = api.run(command, config, dataset=False)  # the scalars only
     return summary
 
 
