@@ -309,8 +309,9 @@ def test_a_section_the_command_does_not_use_is_named_and_left_out():
     messages = []
     cfg = load_config(EXAMPLES / "seed000_pressure.toml", command="turn",
                       on_unused=messages.extend)
-    assert messages == ["[load] is not used by 'turn' (used by: pressure, carve, compare)"]
-    assert "load" not in cfg and "scenario" in cfg  # the turn's own sections are filled
+    assert messages == ["[load] is not used by 'turn' (used by: pressure, carve, compare)",
+                        "[solver] is not used by 'turn' (used by: pressure, carve, compare)"]
+    assert "load" not in cfg and "solver" not in cfg and "scenario" in cfg  # turn's own: filled
     again = []
     assert load_config(cfg, command="turn", on_unused=again.extend) == cfg  # idempotent
     assert again == []

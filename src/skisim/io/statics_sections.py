@@ -91,5 +91,5 @@ register_section("snow", SnowSection, fill_default=True)
 # their own defaults, so only pressure fills (and so requires) it
 register_section("load", LoadSection, commands=("pressure", "carve", "compare"),
                  fill_default=("pressure",))
-register_section("solver", SolverSection)
+register_section("solver", SolverSection, commands=("pressure", "carve", "compare"))
 
