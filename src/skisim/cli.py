@@ -116,7 +116,9 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
         args.started = STARTED
         debug = debug or bool(getattr(args, "debug", False))
-        return int(args._run(args) or 0)
+        from skisim.commands._common import run_with_out_locked
+
+        return int(run_with_out_locked(args, args._run) or 0)
     except SystemExit as exc:  # argparse: --help, --version, usage errors
         code = exc.code
         return code if isinstance(code, int) else (0 if code is None else 2)

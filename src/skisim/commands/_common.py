@@ -176,3 +176,31 @@ def out_dir(path, option: str = "--out") -> Path:
     from skisim.io.atomic import check_out_dir
 
     return check_out_dir(path, option)
+
+
+#: Commands whose ``--out`` is a folder of results that the command holds locked while it runs
+#: (``study`` locks its own folder; ``report --out`` is a file; ``plot`` writes into a study).
+LOCKED_OUT_COMMANDS = ("demo", "ski", "pressure", "turn", "bench", "calibrate", "carve",
+                       "compare")
+
+
+def run_with_out_locked(args: argparse.Namespace, run) -> int:
+    """``run(args)`` holding the lock of ``args.out`` (``skisim.io.atomic.lock_folder``) for
+    the commands of :data:`LOCKED_OUT_COMMANDS`: a second skisim run into the same folder
+    refuses at once with exit 2 naming the owner, instead of interleaving its files with
+    ours. A folder the lock created is removed again if the command fails and left it empty
+    (bad input leaves nothing behind)."""
+    out = getattr(args, "out", None)
+    if out is None or getattr(args, "command", None) not in LOCKED_OUT_COMMANDS:
+        return run(args)
+    from skisim.io.atomic import lock_folder
+
+    folder = Path(out)
+    existed = folder.exists()
+    try:
+        with lock_folder(folder, option="--out", command=f"skisim {args.command}"):
+            return run(args)
+    except BaseException:
+        if not existed and folder.is_dir() and not any(folder.iterdir()):
+            folder.rmdir()
+        raise
