@@ -1,6 +1,6 @@
 """The carving curve of a ski: the static solution (seed 000 model) over a range of edge angles.
 
-For each edge angle the static solver (:func:`skisim.statics.solve_pressure`, prescribed edge
+For each edge angle the static solver (:func:`skisim.statics.solve`, prescribed edge
 angle) gives the moment Mx that holds the ski at that angle, the pressure under it, the contact
 length and area, and the radius of the loaded edge projected on the snow (the carved radius),
 beside Howe's radius r_s cos(theta) of the undeformed sidecut.
@@ -25,11 +25,12 @@ CURVE_KEYS = ("carved_radius_m", "howe_radius_m", "Mx_Nm", "peak_pressure_Pa",
 
 
 def _solve_edged(ski: Ski, snow: Snow, load: StaticLoad, solver):
-    """The one call of the static solver (the place to pass a warm start once
-    ``solve_pressure`` takes one): the Dataset of one prescribed-edge-angle solve."""
-    from skisim.statics import solve_pressure
+    """The one call of the static solver (the place to pass a warm start once ``solve`` takes
+    one): the certified :class:`skisim.statics.PressureSolution` of one prescribed-edge-angle
+    solve (its ``summary()`` needs no Dataset)."""
+    from skisim.statics import solve
 
-    return solve_pressure(ski, snow, load, solver)
+    return solve(ski, snow, load, solver)
 
 
 def edged_load(Fz: float, My: float, edge_angle_deg: float, binding_xi: float | None = None,
@@ -42,7 +43,7 @@ def edged_load(Fz: float, My: float, edge_angle_deg: float, binding_xi: float | 
 
 def pressure_at(ski: Ski, snow: Snow, load: StaticLoad, solver=None):
     """The full static solution (xarray Dataset: pressure map, lines) at one load."""
-    return _solve_edged(ski, snow, load, solver)
+    return _solve_edged(ski, snow, load, solver).to_dataset()
 
 
 def carving_curve(ski: Ski, snow: Snow, Fz: float, My: float = 0.0, edge_angles_deg=None,
@@ -91,12 +92,10 @@ def carving_curve(ski: Ski, snow: Snow, Fz: float, My: float = 0.0, edge_angles_
         raise SpecError("edge_angles_deg", angles, "need one or more angles in (0, 90) deg")
     t0 = time.perf_counter()
     rows = []
-    from skisim.statics import pressure_summary
-
     for angle in angles:
         load = edged_load(Fz, My, angle, binding_xi, plate_length)
         try:
-            rows.append(pressure_summary(_solve_edged(ski, snow, load, solver)))
+            rows.append(_solve_edged(ski, snow, load, solver).summary())
         except RuntimeError as exc:  # SolverError: say at which angle, keep the class
             raise type(exc)(f"carving curve at edge angle {angle:g} deg: {exc}") from exc
     curve = {"edge_angle_deg": angles}
