@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import asdict, dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -85,7 +86,12 @@ class PressureSolution:
         return NewtonResult(self.u, self.Mx, 0, 0.0, jacobian).holding_stiffness(p)
 
     def output_grid(self) -> OutputGrid:
-        """The solution at ``n_elements * output_per_element + 1`` stations along the ski."""
+        """The solution at ``n_elements * output_per_element + 1`` stations along the ski
+        (computed once: the summary and the Dataset share it)."""
+        return self._output_grid
+
+    @cached_property
+    def _output_grid(self) -> OutputGrid:
         mesh, solver = self.problem.mesh, self.solver
         ski = mesh.ski
         xi = np.linspace(0.0, ski.length, solver.n_elements * solver.output_per_element + 1)
@@ -125,7 +131,12 @@ class PressureSolution:
         return max(float(depth[i]), 0.0), float(x[i]), float(eta[i])
 
     def summary(self) -> dict:
-        """Every scalar of the ``--json`` summary (:data:`SUMMARY_KEYS`), without xarray."""
+        """Every scalar of the ``--json`` summary (:data:`SUMMARY_KEYS`), without xarray (a
+        fresh dict each call; computed once, since the Dataset's attrs repeat it)."""
+        return dict(self._summary)
+
+    @cached_property
+    def _summary(self) -> dict:
         p = self.problem
         ski = p.mesh.ski
         grid = self.output_grid()
