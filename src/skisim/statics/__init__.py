@@ -1,8 +1,8 @@
 """Statics (seed 000): the ski as a free-free beam with torsion on a one-sided snow foundation."""
 
+from ..geometry import fit_circle
 from .batch import solve_batch
 from .certify import Certificate
-from .circle import fit_circle
 from .foundation import penetration, strip_integrals
 from .solution import PressureSolution
 from .solver import (

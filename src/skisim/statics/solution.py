@@ -9,8 +9,8 @@ from functools import cached_property
 
 import numpy as np
 
+from ..geometry import fit_circle
 from .certify import Certificate
-from .circle import fit_circle
 from .foundation import strip_integrals
 from .newton import NewtonResult
 from .problem import StaticProblem
