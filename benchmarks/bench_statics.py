@@ -24,54 +24,109 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+from scipy.linalg import lapack
 from timing import median_time
 
 import skisim
 from skisim.specs import GRAVITY, Snow, StaticLoad
 from skisim.statics import PressureSolver, solve, solve_batch, solve_pressure
+from skisim.statics.foundation import contact_moments
+from skisim.statics.mesh import BAND
 from skisim.statics.moment_mode import hold_at
-from skisim.statics.problem import StaticProblem
+from skisim.statics.problem import PointState, StaticProblem
 from skisim.statics.solver import binding_station, mesh_for
+from skisim.statics.starts import conforming_start
 
 SEED_LOAD = StaticLoad(Fz=2000.0, My=20.0, edge_angle=math.radians(58.0))
 
 
 class EinsumProblem(StaticProblem):
     """The same residual and Jacobian assembled per element with einsum and bincount on the
-    per-element shape tables (Nb, Nt of every element): the plain-numpy baseline."""
+    per-element shape tables (Nb, Nt of every element), solved by LAPACK's dgbsv
+    (:func:`lapack_band_solve`): the plain-numpy baseline of the compiled kernels."""
 
-    def _terms(self, u):
+    def point_state(self, u):
         m = self.mesh
         ue = u[m.dofs]
-        h = np.einsum("eqj,ej->eq", m.Nb, ue)
-        th = np.einsum("eqj,ej->eq", m.Nt, ue)
+        h = np.einsum("eqj,ej->eq", m.Nb, ue).ravel()
+        th = np.einsum("eqj,ej->eq", m.Nt, ue).ravel()
         cos, sin = np.cos(th), np.sin(th)
-        hc = h - m.camber
-        s = skisim.statics.strip_integrals(hc * cos, sin, m.half_width, self.k)
-        return h, th, cos, sin, hc, s
+        s = skisim.statics.strip_integrals((h - self.camber) * cos, sin, self.half_width, self.k)
+        _, _, d1, d2, d3 = contact_moments((h - self.camber) * cos, sin, self.half_width)
+        return PointState(np.stack([h, th, cos, sin, d1, d2, d3, s["F"], s["T"],
+                                    self.weight_scale * cos]))
 
     def residual(self, u, Mx):
         m = self.mesh
-        h, th, cos, sin, hc, s = self._terms(u)
-        qw = GRAVITY * m.mass_per_length * cos
-        W = m.weight
-        re = (np.einsum("eq,eqj->ej", W * (s["F"] - qw), m.Nb)
-              - np.einsum("eq,eqj->ej", W * s["T"], m.Nt))
+        state = self.point_state(u)
+        shape = m.x.shape
+        re = (np.einsum("eq,eqj->ej", m.weight * (state.F - state.weight_normal).reshape(shape),
+                        m.Nb)
+              - np.einsum("eq,eqj->ej", m.weight * state.T.reshape(shape), m.Nt))
         R = (m.band_matvec(m.stiffness_band, u) + m.assemble_vector(re) - self.applied
              - Mx * self.f_mx)
-        return R, u
+        return R, state
 
-    def jacobian(self, u):
+    def jacobian(self, state):
         m = self.mesh
-        h, th, cos, sin, hc, s = self._terms(u)
+        shape = m.x.shape
+        k, (d1, d2, d3) = self.k, state.moments
+        cos, sin = state.cos.reshape(shape), state.sin.reshape(shape)
+        d1, d2, d3 = d1.reshape(shape), d2.reshape(shape), d3.reshape(shape)
+        da = -(state.h.reshape(shape) - m.camber) * sin
         W, Nb, Nt = m.weight, m.Nb, m.Nt
-        da = -hc * sin
-        Je = (np.einsum("eq,eqa,eqb->eab", W * s["dF_da"] * cos, Nb, Nb)
-              + np.einsum("eq,eqa,eqb->eab", W * (s["dF_da"] * da + s["dF_db"] * cos
+        Je = (np.einsum("eq,eqa,eqb->eab", W * k * d1 * cos, Nb, Nb)
+              + np.einsum("eq,eqa,eqb->eab", W * (k * d1 * da - k * d2 * cos
                                                   + GRAVITY * m.mass_per_length * sin), Nb, Nt)
-              - np.einsum("eq,eqa,eqb->eab", W * s["dT_da"] * cos, Nt, Nb)
-              - np.einsum("eq,eqa,eqb->eab", W * (s["dT_da"] * da + s["dT_db"] * cos), Nt, Nt))
+              - np.einsum("eq,eqa,eqb->eab", W * k * d2 * cos, Nt, Nb)
+              - np.einsum("eq,eqa,eqb->eab", W * (k * d2 * da - k * d3 * cos), Nt, Nt))
         return m.stiffness_band + m.assemble_band(Je)
+
+    def residual_floor(self, u):
+        clipped = np.minimum(np.abs(u), self.state_bounds)
+        return 2.5e-16 * float(np.max(self.mesh.band_matvec(self.abs_stiffness_band, clipped)
+                                      * self.row_scale))
+
+
+def lapack_band_solve(band, rhs):
+    """LAPACK dgbsv on band storage (2 BAND + 1, n): the baseline's linear solve."""
+    ab = np.zeros((3 * BAND + 1, band.shape[1]))
+    ab[BAND:] = band
+    _, _, x, info = lapack.dgbsv(BAND, BAND, ab, rhs)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"singular band matrix (dgbsv info {info})")
+    return x
+
+
+def numpy_newton(problem: EinsumProblem, theta: float, tolerance: float = 1e-10,
+                 max_iterations: int = 60):
+    """Edge-angle Newton in plain numpy from the conforming start: the bordered system by block
+    elimination over LAPACK's band solve, the same backtracking line search and convergence
+    test as the compiled iteration (the baseline of the compiled kernels)."""
+    u = conforming_start(problem, theta)
+    Mx = -float(np.sum(problem.point_weight * problem.point_state(u).T))
+    c = problem.theta_b_vector
+    R, state = problem.residual(u, Mx)
+    norm = problem.scaled_norm(R, u, theta)
+    for _ in range(max_iterations):
+        J = problem.jacobian(state)
+        y = lapack_band_solve(J, np.column_stack([-R, problem.f_mx]))
+        d_mx = (theta - c @ u - c @ y[:, 0]) / (c @ y[:, 1])
+        du = y[:, 0] + d_mx * y[:, 1]
+        ratio = max(np.max(np.abs(du[0::3])) / 0.05, np.max(np.abs(du[2::3])) / 0.35, 1.0)
+        du, d_mx = du / ratio, d_mx / ratio
+        target = max(tolerance, problem.residual_floor(u))
+        alpha = 1.0
+        for _ in range(40):
+            R_new, state_new = problem.residual(u + alpha * du, Mx + alpha * d_mx)
+            norm_new = problem.scaled_norm(R_new, u + alpha * du, theta)
+            if norm_new**2 <= (1 - 1e-4 * alpha) * norm**2 or norm_new < target:
+                break
+            alpha *= 0.5
+        u, Mx, R, state, norm = u + alpha * du, Mx + alpha * d_mx, R_new, state_new, norm_new
+        if norm < target:
+            return u, Mx
+    raise RuntimeError("the numpy baseline did not converge")
 
 
 def seed_case() -> None:
@@ -86,15 +141,19 @@ def seed_case() -> None:
                        atol=1e-9)
     theta = SEED_LOAD.edge_angle
     t_newton = median_time(lambda: hold_at(fast, theta, 1e-10, 60), 40)
-    t_base = median_time(lambda: hold_at(base, theta, 1e-10, 60), 40)
+    u_base, _ = numpy_newton(base, theta)
+    u_fast = hold_at(fast, theta, 1e-10, 60).result.u
+    assert np.allclose(u_base, u_fast, rtol=1e-8, atol=1e-12), "baseline and kernels disagree"
+    t_base = median_time(lambda: numpy_newton(base, theta), 40)
     t_solve = median_time(lambda: solve(ski, snow, SEED_LOAD), 40)
     t_summary = median_time(lambda: solve(ski, snow, SEED_LOAD).summary(), 40)
     t_dataset = median_time(lambda: solve_pressure(ski, snow, SEED_LOAD), 20)
     s = solve(ski, snow, SEED_LOAD)
     print(f"seed 000 case on xt165 / hard, default mesh ({solver.n_elements} elements x "
           f"{solver.n_contact_points} points), {s.iterations} Newton iterations")
-    print(f"  Newton solve, element-map assembly : {t_newton * 1e3:7.2f} ms")
-    print(f"  Newton solve, einsum baseline      : {t_base * 1e3:7.2f} ms")
+    print(f"  Newton solve + path tangent, compiled: {t_newton * 1e3:7.2f} ms")
+    print(f"  Newton solve, numpy baseline         : {t_base * 1e3:7.2f} ms  (einsum assembly, "
+          "LAPACK dgbsv, same start and tests)")
     print(f"  solve() incl. certification        : {t_solve * 1e3:7.2f} ms  (goal <= 2 ms)")
     print(f"  solve().summary()                  : {t_summary * 1e3:7.2f} ms")
     print(f"  solve_pressure() with the Dataset  : {t_dataset * 1e3:7.2f} ms")

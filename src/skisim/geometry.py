@@ -3,7 +3,11 @@ carved radius of the statics' edge, the turn radius of the dynamics' tracks)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from ._numba import njit
 
 
 def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
@@ -36,7 +40,8 @@ def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
         return float("nan"), float("nan"), float("nan"), float("nan")
     mx, my = x.mean(), y.mean()
     scale = max(np.ptp(x), np.ptp(y)) or 1.0
-    u, v = (x - mx) / scale, (y - my) / scale
+    u = np.ascontiguousarray((x - mx) / scale)
+    v = np.ascontiguousarray((y - my) / scale)
     # (nearly) collinear points: the smallest singular value of the centred cloud measures the
     # sagitta; below 1e-10 of the extent the radius exceeds ~1e9 extents: call it a line
     if np.linalg.svd(np.column_stack([u, v]), compute_uv=False)[-1] < 1e-10 * np.sqrt(x.size):
@@ -50,9 +55,10 @@ def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
         return float("nan"), float("nan"), float("inf"), float("nan")
     r = np.sqrt(r2)
 
-    fit = _gauss_newton(u, v, np.array([uc, vc, r]), 10 * max(iterations, 1))
-    if fit is not None:
-        uc, vc, r = fit
+    converged, (uc_fit, vc_fit, r_fit) = _gauss_newton(u, v, (uc, vc, r),
+                                                       10 * max(iterations, 1))
+    if converged:
+        uc, vc, r = uc_fit, vc_fit, r_fit
         dist = np.hypot(u - uc, v - vc)
         rms = float(np.sqrt(np.mean((dist - r) ** 2)) * scale)
         return float(mx + uc * scale), float(my + vc * scale), float(abs(r) * scale), rms
@@ -76,34 +82,81 @@ def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
     return float(mx + uc * scale), float(my + vc * scale), float(abs(r) * scale), rms
 
 
-def _gauss_newton(u, v, start, max_iterations: int):
+@njit(error_model="numpy")
+def _solve3(a, b):
+    """x with a x = b for a 3 x 3 ``a`` (Gaussian elimination, partial pivoting): (True, x),
+    or (False, b) when a pivot vanishes against the matrix's size (singular to round-off)."""
+    a = a.copy()
+    b = b.copy()
+    size = np.max(np.abs(a))
+    for j in range(3):
+        p = j
+        for i in range(j + 1, 3):
+            if abs(a[i, j]) > abs(a[p, j]):
+                p = i
+        if not abs(a[p, j]) > 1e-15 * size:
+            return False, b
+        if p != j:
+            for c in range(3):
+                a[j, c], a[p, c] = a[p, c], a[j, c]
+            b[j], b[p] = b[p], b[j]
+        for i in range(j + 1, 3):
+            factor = a[i, j] / a[j, j]
+            for c in range(j, 3):
+                a[i, c] -= factor * a[j, c]
+            b[i] -= factor * b[j]
+    for j in range(2, -1, -1):
+        for c in range(j + 1, 3):
+            b[j] -= a[j, c] * b[c]
+        b[j] /= a[j, j]
+    return True, b
+
+
+@njit(error_model="numpy")
+def _gauss_newton(u, v, start, max_iterations):
     """Gauss-Newton for the geometric circle fit on scaled coordinates from ``start`` (uc, vc,
-    r); the converged parameters (a step below 1e-15 of the parameters, or a step that lowers
-    the cost by less than 1e-14 of it: its round-off floor), or None if a step raises the cost
-    or it does not converge (then Levenberg-Marquardt takes over)."""
-    p = start.astype(float)
-    cost = None
-    previous = p
+    r): (True, the converged parameters) (a step below 1e-15 of the parameters, or a step that
+    lowers the cost by less than 1e-14 of it: its round-off floor), or (False, start) if a step
+    raises the cost or it does not converge (then Levenberg-Marquardt takes over)."""
+    n = u.shape[0]
+    pc, qc, rc = start
+    cost = -1.0  # none yet
+    previous = (pc, qc, rc)
     for _ in range(max_iterations):
-        du, dv = u - p[0], v - p[1]
-        dist = np.hypot(du, dv)
-        if not np.all(dist > 0):
-            return None
-        residual = dist - p[2]
-        new_cost = float(residual @ residual)
-        if cost is not None and new_cost > cost * (1 + 1e-12):
-            return None  # not converging from this start
-        if cost is not None and new_cost >= cost * (1 - 1e-14):
-            return p if new_cost < cost else previous  # the cost's round-off floor
-        cost, previous = new_cost, p
-        jac = np.column_stack([-du / dist, -dv / dist, -np.ones_like(dist)])
-        try:
-            step = np.linalg.solve(jac.T @ jac, -(jac.T @ residual))
-        except np.linalg.LinAlgError:
-            return None
-        p = p + step
-        if not np.all(np.isfinite(p)):
-            return None
-        if np.max(np.abs(step)) <= 1e-15 * (1.0 + np.max(np.abs(p))):
-            return p
-    return None
+        # the normal equations J^T J step = -J^T residual, J rows (-du/d, -dv/d, -1)
+        a11 = a12 = a13 = a22 = a23 = 0.0
+        g1 = g2 = g3 = 0.0
+        new_cost = 0.0
+        for i in range(n):
+            du, dv = u[i] - pc, v[i] - qc
+            dist = math.hypot(du, dv)
+            if not dist > 0:
+                return False, start
+            residual = dist - rc
+            new_cost += residual * residual
+            j1, j2 = -du / dist, -dv / dist
+            a11 += j1 * j1
+            a12 += j1 * j2
+            a13 -= j1
+            a22 += j2 * j2
+            a23 -= j2
+            g1 += j1 * residual
+            g2 += j2 * residual
+            g3 -= residual
+        if cost >= 0 and new_cost > cost * (1 + 1e-12):
+            return False, start  # not converging from this start
+        if cost >= 0 and new_cost >= cost * (1 - 1e-14):
+            # the cost's round-off floor
+            return True, ((pc, qc, rc) if new_cost < cost else previous)
+        cost, previous = new_cost, (pc, qc, rc)
+        matrix = np.array([[a11, a12, a13], [a12, a22, a23], [a13, a23, float(n)]])
+        solved, step = _solve3(matrix, -np.array([g1, g2, g3]))
+        if not solved:
+            return False, start
+        pc, qc, rc = pc + step[0], qc + step[1], rc + step[2]
+        if not (np.isfinite(pc) and np.isfinite(qc) and np.isfinite(rc)):
+            return False, start
+        if max(abs(step[0]), abs(step[1]), abs(step[2])) <= 1e-15 * (
+                1.0 + max(abs(pc), abs(qc), abs(rc))):
+            return True, (pc, qc, rc)
+    return False, start

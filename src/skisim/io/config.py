@@ -79,7 +79,9 @@ registry), :mod:`skisim.io.errors` (pydantic errors -> ConfigError), :mod:`skisi
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import json
 import tomllib
 import warnings
 from collections.abc import Callable, Mapping
@@ -162,6 +164,48 @@ def unused_sections(raw: Mapping, command: str | None) -> list[tuple[str, tuple[
     return out
 
 
+_SECTION_MEMO: dict | None = None
+
+
+@contextlib.contextmanager
+def section_memo():
+    """Within the block, a section validated once is not validated again for the same raw
+    table: the resolved table is reused (a copy). For resolving the thousands of configs of a
+    study, which differ in a few keys of one or two sections."""
+    global _SECTION_MEMO
+    outer = _SECTION_MEMO
+    _SECTION_MEMO = {} if outer is None else outer
+    try:
+        yield
+    finally:
+        _SECTION_MEMO = outer
+
+
+def _validated(name: str, raw_section) -> dict:
+    """:func:`validate_section`, through :func:`section_memo` when one is active."""
+    memo = _SECTION_MEMO
+    if memo is None:
+        return validate_section(name, raw_section)
+    try:
+        key = (name, json.dumps(raw_section, sort_keys=True, default=repr))
+    except (TypeError, ValueError):  # not a JSON tree (e.g. keys that are not strings)
+        return validate_section(name, raw_section)
+    hit = memo.get(key)
+    if hit is None:
+        hit = memo[key] = validate_section(name, raw_section)
+    return _copy_tree(hit)
+
+
+def _copy_tree(value):
+    """A copy of a resolved section (a tree of dicts and lists of plain values)."""
+    if isinstance(value, dict):
+        return {k: _copy_tree(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy_tree(v) for v in value]
+    return copy.deepcopy(value) if not isinstance(value, (str, int, float, bool,
+                                                          type(None))) else value
+
+
 def _resolve(raw: dict, command: str | None) -> dict:
     import_section_modules()
     out: dict[str, Any] = {}
@@ -176,11 +220,11 @@ def _resolve(raw: dict, command: str | None) -> dict:
     unused = {name for name, _ in unused_sections(raw, command)}
     for name, spec in SECTIONS.items():
         if name in raw:
-            resolved = validate_section(name, raw[name])  # validated even when unused
+            resolved = _validated(name, raw[name])  # validated even when unused
             if name not in unused:
                 out[name] = resolved
         elif spec.fills_for(command):
-            out[name] = validate_section(name, {})
+            out[name] = _validated(name, {})
     return out
 
 

@@ -155,6 +155,10 @@ def _unit_tag(field_info) -> UnitTag | None:
     return None
 
 
+_KEYS: dict[type, tuple[str, ...]] = {}
+_ANGLES: dict[type, tuple[str, ...]] = {}
+
+
 class ConfigSection(BaseModel):
     """Base of every config section: unknown keys forbidden, ``X_deg`` aliases for angles."""
 
@@ -165,8 +169,13 @@ class ConfigSection(BaseModel):
 
     @classmethod
     def angle_fields(cls) -> list[str]:
-        return [name for name, info in cls.model_fields.items()
-                if (tag := _unit_tag(info)) is not None and tag.dimension == "angle"]
+        """The fields in angle units (each also accepted as ``<name>_deg``; once per model)."""
+        cached = _ANGLES.get(cls)
+        if cached is None:
+            cached = _ANGLES[cls] = tuple(
+                name for name, info in cls.model_fields.items()
+                if (tag := _unit_tag(info)) is not None and tag.dimension == "angle")
+        return list(cached)
 
     @model_validator(mode="before")
     @classmethod
@@ -194,15 +203,18 @@ class ConfigSection(BaseModel):
 
     @classmethod
     def keys(cls) -> list[str]:
-        """Dotted keys (relative to the section) that may be set."""
-        out = []
-        for name, info in cls.model_fields.items():
-            sub = section_model(info.annotation)
-            if sub is not None:
-                out.extend(f"{name}.{k}" for k in sub.keys())
-            else:
-                out.append(name)
-        return out
+        """Dotted keys (relative to the section) that may be set (computed once per model)."""
+        cached = _KEYS.get(cls)
+        if cached is None:
+            out = []
+            for name, info in cls.model_fields.items():
+                sub = section_model(info.annotation)
+                if sub is not None:
+                    out.extend(f"{name}.{k}" for k in sub.keys())
+                else:
+                    out.append(name)
+            cached = _KEYS[cls] = tuple(out)
+        return list(cached)
 
     def resolved(self) -> dict:
         """The section as a plain dict; unset optional keys left out."""

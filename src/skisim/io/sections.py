@@ -67,9 +67,16 @@ def register_section(name: str, model: type[ConfigSection], *,
     SECTIONS[name] = SectionSpec(name, model, None if commands is None else tuple(commands), fill)
 
 
+_IMPORTED: set[str] = set()
+
+
 def import_section_modules() -> None:
-    """Import the modules of :data:`SECTION_MODULES` (they register their sections)."""
+    """Import the modules of :data:`SECTION_MODULES` (they register their sections); each is
+    tried once per process (this runs for every config a study resolves)."""
     for module in SECTION_MODULES:
+        if module in _IMPORTED:
+            continue
+        _IMPORTED.add(module)
         try:
             importlib.import_module(module)
         except ModuleNotFoundError as exc:

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..specs import GRAVITY
-from .foundation import strip_integrals
+from . import kernel
 from .problem import StaticProblem
 
 #: Largest relative equilibrium error of a certified solution, on the model's own rule.
@@ -65,14 +65,15 @@ def rule_points(nodes, subintervals: int, points: int):
 
 @dataclass(frozen=True, eq=False)
 class Rule:
-    """A quadrature rule along the ski with the output fields' maps and the ski's tables at its
-    stations (built once per mesh from the shape functions and the tables, not from the
-    residual's assembly maps)."""
+    """A quadrature rule along the ski with the output fields' shape functions and the ski's
+    tables at its stations (built once per mesh from the shape functions and the tables, not
+    from the residual's assembly tables)."""
 
     x: np.ndarray  #: stations [m]
     w: np.ndarray  #: weights [m]
-    h_map: np.ndarray  #: h at the stations = h_map @ u [m]
-    theta_map: np.ndarray  #: theta at the stations = theta_map @ u [rad]
+    dofs: np.ndarray  #: the six global unknowns of each station's element
+    n_h: np.ndarray  #: h at a station from those unknowns [m]
+    n_theta: np.ndarray  #: theta likewise [rad]
     camber: np.ndarray  #: [m]
     half_width: np.ndarray  #: [m]
     weight_per_length: np.ndarray  #: g times mass per length [N/m]
@@ -81,10 +82,17 @@ class Rule:
     def on(cls, mesh, subintervals: int, points: int) -> Rule:
         """The rule of ``points`` Gauss points on ``subintervals`` parts of every element."""
         x, w = rule_points(mesh.nodes, subintervals, points)
-        h_map, theta_map = mesh.evaluation_maps(x)
         ski = mesh.ski
-        return cls(x, w, h_map, theta_map, ski.interp("camber", x), ski.interp("width", x) / 2,
-                   GRAVITY * ski.interp("mass_per_length", x))
+        return cls(x, w, *mesh.station_shapes(x), ski.interp("camber", x),
+                   ski.interp("width", x) / 2, GRAVITY * ski.interp("mass_per_length", x))
+
+    def balances(self, problem: StaticProblem, u) -> tuple[float, float, float, float]:
+        """The output fields of ``u`` integrated over the rule: net normal force [N], its
+        moment about the binding [N m], the snow's torque about the long axis [N m] and
+        max |theta| [rad] (:func:`skisim.statics.kernel.rule_balances`)."""
+        return kernel.rule_balances(u, self.dofs, self.n_h, self.n_theta, self.w,
+                                    self.x - problem.x_b, self.camber, self.half_width,
+                                    self.weight_per_length, problem.k)
 
 
 _RULES: dict = {}
@@ -103,25 +111,18 @@ def _rules(mesh) -> tuple[Rule, Rule]:
 
 
 def balance_errors(problem: StaticProblem, u, Mx: float, rule: Rule,
-                   theta=None) -> tuple[float, float, float]:
+                   balances=None) -> tuple[float, float, float]:
     """Relative errors of the normal force, My about the binding and Mx about the long axis,
-    integrating the output fields of ``u`` with ``rule`` (``theta``: its edge angles [rad] if
-    already evaluated). Scales: the load capacities (Fz + weight), (Fz + weight) l_c / 2 and
-    (Fz + weight) w_max."""
+    integrating the output fields of ``u`` with ``rule`` (``balances``: its
+    :meth:`Rule.balances` if already evaluated). Scales: the load capacities (Fz + weight),
+    (Fz + weight) l_c / 2 and (Fz + weight) w_max."""
     ski = problem.mesh.ski
-    if theta is None:
-        theta = rule.theta_map @ u
-    cos = np.cos(theta)
-    a = (rule.h_map @ u - rule.camber) * cos
-    strip = strip_integrals(a, np.sin(theta), rule.half_width, problem.k)
-    net = strip["F"] - rule.weight_per_length * cos
-    w, x = rule.w, rule.x
+    force, moment, torque, _ = balances or rule.balances(problem, u)
     force_scale = problem.force_ref
     return (
-        abs(float(w @ net) - problem.Fz) / force_scale,
-        abs(float(w @ (net * (x - problem.x_b))) - problem.My)
-        / (force_scale * 0.5 * ski.contact_length),
-        abs(float(w @ strip["T"]) + Mx) / (force_scale * float(ski.width.max()) / 2),
+        abs(force - problem.Fz) / force_scale,
+        abs(moment - problem.My) / (force_scale * 0.5 * ski.contact_length),
+        abs(torque + Mx) / (force_scale * float(ski.width.max()) / 2),
     )
 
 
@@ -130,11 +131,11 @@ def certify(problem: StaticProblem, u, Mx: float) -> Certificate:
     if not (np.all(np.isfinite(u)) and math.isfinite(Mx)):
         return Certificate(False, math.inf, math.inf, TOLERANCE, "finite fields")
     model, fine = _rules(problem.mesh)
-    theta_fine = fine.theta_map @ u
-    if not np.max(np.abs(theta_fine)) < math.pi / 2:
+    fine_balances = fine.balances(problem, u)
+    if not fine_balances[3] < math.pi / 2:
         return Certificate(False, math.inf, math.inf, TOLERANCE, "|edge angle| < 90 deg")
     errors = balance_errors(problem, u, Mx, model)
-    quadrature = max(balance_errors(problem, u, Mx, fine, theta_fine))
+    quadrature = max(balance_errors(problem, u, Mx, fine, fine_balances))
     tolerance = max(TOLERANCE, ROUND_OFF_FACTOR * problem.residual_floor(u))
     names = ("normal force", "moment My about the binding", "moment Mx about the long axis")
     failed = [n for n, e in zip(names, errors, strict=True) if not e <= tolerance]

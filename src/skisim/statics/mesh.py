@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-import scipy.sparse
 
 from ..specs import Ski
 
@@ -100,10 +99,6 @@ class BeamMesh:
         cols = np.broadcast_to(dofs[:, None, :], (ne, 6, 6))
         set_(self, "band_index", ((BAND + rows - cols) * self.n_dofs + cols).ravel())
         set_(self, "stiffness_band", self.assemble_band(ke))
-        # the linear stiffness K as a dense matrix (|K| bounds the residual's round-off floor)
-        set_(self, "stiffness_dense", scipy.sparse.csr_matrix(
-            (ke.ravel(), (rows.ravel(), cols.ravel())),
-            shape=(self.n_dofs, self.n_dofs)).toarray())
         self._build_element_maps(nb6, nt6)
 
     def _build_element_maps(self, nb6, nt6):
@@ -199,20 +194,19 @@ class BeamMesh:
             "theta": (1 - s) * ue[:, 2] + s * ue[:, 5],
         }
 
-    def evaluation_maps(self, xi) -> tuple[np.ndarray, np.ndarray]:
-        """Dense matrices (len(xi), n_dofs) whose products with u give h [m] and theta [rad] at
-        the stations ``xi`` [m]: :meth:`evaluate` as a linear map, for stations visited often."""
+    def station_shapes(self, xi) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`evaluate` as a local linear map, for stations visited often: per station
+        ``xi`` [m] the six global unknowns of its element (len(xi), 6) and the shape functions
+        that give h [m] and theta [rad] from them (len(xi), 6 each)."""
         xi = np.asarray(xi, dtype=float)
         e = np.clip(np.searchsorted(self.nodes, xi, side="right") - 1, 0, self.n_elements - 1)
         s = (xi - self.nodes[e]) / self.element_length[e]
         n, _, _ = hermite(s, self.element_length[e])
-        rows = np.arange(xi.size)[:, None]
-        dofs = self.dofs[e]
-        h_map = np.zeros((xi.size, self.n_dofs))
-        h_map[rows, dofs[:, [0, 1, 3, 4]]] = n
-        theta_map = np.zeros((xi.size, self.n_dofs))
-        theta_map[rows, dofs[:, [2, 5]]] = np.column_stack([1 - s, s])
-        return h_map, theta_map
+        n_h = np.zeros((xi.size, 6))
+        n_h[:, [0, 1, 3, 4]] = n
+        n_theta = np.zeros((xi.size, 6))
+        n_theta[:, 2], n_theta[:, 5] = 1 - s, s
+        return np.ascontiguousarray(self.dofs[e]), n_h, n_theta
 
     def load_vectors(self, x_b: float, plate: float):
         """Global vectors of a unit uniform normal force, a unit couple My and a unit torque Mx

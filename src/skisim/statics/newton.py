@@ -11,29 +11,25 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import lapack
 
-from .mesh import BAND
+from . import kernel
 from .problem import StaticProblem
 
 
 def band_solve(band: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """Solve A x = rhs with A in LAPACK band storage (2 BAND + 1, n), by LAPACK dgbsv directly
-    (the scipy.linalg.solve_banded wrapper costs more than the factorisation at this size).
+    """Solve A x = rhs with A in LAPACK band storage (2 BAND + 1, n) and rhs (n,) or (n, m):
+    banded LU with partial pivoting (:func:`skisim.statics.kernel.band_solve`).
 
     Raises
     ------
     numpy.linalg.LinAlgError
         A is singular.
     """
-    n = band.shape[1]
-    ab = np.empty((3 * BAND + 1, n))
-    ab[:BAND] = 0.0
-    ab[BAND:] = band
-    _, _, x, info = lapack.dgbsv(BAND, BAND, ab, rhs, overwrite_ab=True)
+    matrix = rhs.reshape(rhs.shape[0], -1)
+    x, info = kernel.band_solve(band, np.ascontiguousarray(matrix, dtype=float))
     if info != 0:
-        raise np.linalg.LinAlgError(f"singular band matrix (dgbsv info {info})")
-    return x
+        raise np.linalg.LinAlgError(f"singular band matrix (zero pivot in column {info})")
+    return x.reshape(rhs.shape)
 
 
 class SolverError(RuntimeError):
@@ -74,35 +70,6 @@ class NewtonResult:
         return self.path_tangent(problem)[0]
 
 
-def _newton_step(problem, J, R, u, theta_target):
-    """Newton step (du, dMx) of the plain (Mx mode) or the bordered (edge-angle mode) system."""
-    if theta_target is None:
-        return band_solve(J, -R), 0.0
-    y = band_solve(J, np.column_stack([-R, problem.f_mx]))
-    c = problem.theta_b_vector
-    d_mx = (theta_target - c @ u - c @ y[:, 0]) / (c @ y[:, 1])
-    return y[:, 0] + d_mx * y[:, 1], d_mx
-
-
-def _limited(du, d_mx):
-    """Scale the step so no nodal h moves more than MAX_STEP_H and no theta more than
-    MAX_STEP_THETA."""
-    ratio = max(float(np.max(np.abs(du[0::3]))) / MAX_STEP_H,
-                float(np.max(np.abs(du[2::3]))) / MAX_STEP_THETA, 1.0)
-    return du / ratio, d_mx / ratio
-
-
-def _check_bounded(problem, u, it):
-    """Divergence guard: every edge angle below 90 deg and the base no more than 1 m from the
-    snow surface (|h cos theta|)."""
-    theta = u[2::3]
-    if not (np.max(np.abs(theta)) < math.pi / 2
-            and np.max(np.abs(u[0::3] * np.cos(theta))) < 1.0):
-        raise SolverError(f"Newton's method diverged at iteration {it}: edge angle "
-                          f"{math.degrees(float(np.max(np.abs(theta)))):.4g} deg, "
-                          f"|h cos theta| {float(np.max(np.abs(u[0::3] * np.cos(theta)))):.3g} m")
-
-
 def newton(problem: StaticProblem, u, Mx: float, theta_target: float | None, tolerance: float,
            max_iterations: int) -> NewtonResult:
     """Solve R(u, Mx) = 0 (and theta_b(u) = ``theta_target`` in edge-angle mode).
@@ -135,44 +102,29 @@ def newton(problem: StaticProblem, u, Mx: float, theta_target: float | None, tol
 
 
 def _iterate(problem, u, Mx, theta_target, tolerance, max_iterations, counter) -> NewtonResult:
-    R, state = problem.residual(u, Mx)
-    J = problem.jacobian(state)
-    norm = problem.scaled_norm(R, u, theta_target)
-    damped = 0  # consecutive iterations whose line search cut the step below 1/1000
-    for it in range(1, max_iterations + 1):
-        counter[0] = it
-        target = (tolerance if problem.floor_bound <= tolerance  # the floor cannot matter
-                  else max(tolerance, problem.residual_floor(u)))
-        try:
-            du, d_mx = _limited(*_newton_step(problem, J, R, u, theta_target))
-        except (np.linalg.LinAlgError, ValueError) as exc:
-            raise SolverError(f"singular Jacobian at Newton iteration {it}: the ski has lost "
-                              "contact with the snow") from exc
-        if not (np.all(np.isfinite(du)) and math.isfinite(d_mx)):
-            raise SolverError(f"non-finite Newton step at iteration {it}")
-        alpha = 1.0
-        for _ in range(40):
-            u_new, Mx_new = u + alpha * du, Mx + alpha * d_mx
-            R_new, state_new = problem.residual(u_new, Mx_new)
-            norm_new = problem.scaled_norm(R_new, u_new, theta_target)
-            if norm_new**2 <= (1 - 1e-4 * alpha) * norm**2 or norm_new < target:
-                break
-            alpha *= 0.5
-        else:
-            if norm < 1e3 * target:  # stagnated at the round-off floor
-                return NewtonResult(u, Mx, it, norm, J)
-            raise SolverError(f"line search failed at Newton iteration {it} "
-                              f"(scaled residual {norm:.3g})")
-        _check_bounded(problem, u_new, it)
-        u, Mx, R, norm = u_new, Mx_new, R_new, norm_new
-        damped = damped + 1 if alpha < 1e-3 else 0
-        if damped >= 8:  # crawling: this start will not converge, let the caller try another
-            raise SolverError(f"Newton's method stagnated at iteration {it} "
-                              f"(scaled residual {norm:.3g})")
-        step = max(float(np.max(np.abs(alpha * du[0::3]))) / 1e-3,
-                   float(np.max(np.abs(alpha * du[2::3]))))
-        J = problem.jacobian(state_new)
-        if norm < target or (step < 1e-12 and norm < 1e3 * target):
-            return NewtonResult(u, Mx, it, norm, J)
-    raise SolverError(f"Newton's method did not converge in {max_iterations} iterations "
-                      f"(scaled residual {norm:.3g}); try more iterations or a finer mesh")
+    """The compiled iteration (:func:`skisim.statics.kernel.newton_iterate`); its failures as
+    SolverErrors."""
+    setup = kernel.NewtonSetup(problem.k, problem.applied, problem.f_mx,
+                               problem.theta_b_vector, problem.row_scale, problem.state_bounds,
+                               problem.abs_stiffness_band, problem.floor_bound, MAX_STEP_H,
+                               MAX_STEP_THETA)
+    bordered = theta_target is not None
+    status, u, Mx, it, norm, J, (theta_max, depth_max) = kernel.newton_iterate(
+        np.ascontiguousarray(u, dtype=float), float(Mx), bordered,
+        float(theta_target) if bordered else 0.0, float(tolerance), int(max_iterations), setup,
+        problem.tables)
+    counter[0] = it
+    if status == kernel.CONVERGED:
+        return NewtonResult(u, Mx, it, norm, J)
+    raise SolverError({
+        kernel.SINGULAR: f"singular Jacobian at Newton iteration {it}: the ski has lost contact "
+                         "with the snow",
+        kernel.NON_FINITE_STEP: f"non-finite Newton step at iteration {it}",
+        kernel.LINE_SEARCH_FAILED: f"line search failed at Newton iteration {it} "
+                                   f"(scaled residual {norm:.3g})",
+        kernel.DIVERGED: f"Newton's method diverged at iteration {it}: edge angle "
+                         f"{math.degrees(theta_max):.4g} deg, |h cos theta| {depth_max:.3g} m",
+        kernel.STAGNATED: f"Newton's method stagnated at iteration {it} "
+                          f"(scaled residual {norm:.3g})",
+    }.get(status, f"Newton's method did not converge in {max_iterations} iterations "
+                  f"(scaled residual {norm:.3g}); try more iterations or a finer mesh"))

@@ -1,10 +1,10 @@
 """The discretised beam-on-snow problem of seed 000: residual and Jacobian.
 
-The assembly is a handful of small dense products per element with maps precomputed on the
-uniform mesh (:class:`~skisim.statics.mesh.BeamMesh`): h and theta at the quadrature points from
-the element unknowns, the element vectors from the point forces, and the element Jacobians from
-the four point coefficients, summed into the global residual and LAPACK band storage by one
-``np.bincount`` each. No Python loop over elements, no ``np.add.at``.
+The assembly runs in the compiled loops of :mod:`skisim.statics.kernel` over the tables that
+the uniform mesh (:class:`~skisim.statics.mesh.BeamMesh`) precomputes: h and theta at the
+quadrature points from the element unknowns, the element vectors from the point forces and the
+element Jacobians from the four point coefficients, summed straight into the global residual
+and LAPACK band storage.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..specs import GRAVITY
-from .foundation import contact_moments
-from .mesh import BAND, BeamMesh
+from . import kernel
+from .mesh import BeamMesh
 
 #: Bounds of a physically meaningful nodal state, used for the residual's round-off floor so that
 #: the floor cannot grow with a runaway iterate: |h| [m] (h ~ w tan theta reaches ~5 m at
@@ -26,21 +26,22 @@ STATE_BOUNDS = (10.0, 1.0, np.pi / 2)
 
 @dataclass(frozen=True)
 class PointState:
-    """Snow and weight terms at the quadrature points (flattened, one entry per point)."""
+    """Snow and weight terms at the quadrature points: the rows of
+    :data:`skisim.statics.kernel.STATE_ROWS`, one column per point (element-major)."""
 
-    h: np.ndarray  #: base displacement towards the snow [m]
-    theta: np.ndarray  #: edge angle [rad]
-    cos: np.ndarray  #: cos(theta) [-]
-    sin: np.ndarray  #: sin(theta) [-]
-    moments: tuple  #: d1, d2, d3 of :func:`~skisim.statics.foundation.contact_moments` [m^i]
-    F: np.ndarray  #: snow line load [N/m]
-    T: np.ndarray  #: snow torque per length [N m/m]
-    weight_normal: np.ndarray  #: weight per length normal to the base [N/m]
+    values: np.ndarray  #: (10, n_points)
 
-    @property
-    def width(self) -> np.ndarray:
-        """Width of the contact strip. [m]"""
-        return self.moments[0]
+    h = property(lambda self: self.values[0], doc="base displacement towards the snow [m]")
+    theta = property(lambda self: self.values[1], doc="edge angle [rad]")
+    cos = property(lambda self: self.values[2], doc="cos(theta) [-]")
+    sin = property(lambda self: self.values[3], doc="sin(theta) [-]")
+    moments = property(lambda self: (self.values[4], self.values[5], self.values[6]),
+                       doc="d1, d2, d3 of the contact strip [m, m^2, m^3]")
+    F = property(lambda self: self.values[7], doc="snow line load [N/m]")
+    T = property(lambda self: self.values[8], doc="snow torque per length [N m/m]")
+    weight_normal = property(lambda self: self.values[9],
+                             doc="weight per length normal to the base [N/m]")
+    width = property(lambda self: self.values[4], doc="width of the contact strip [m]")
 
 
 class StaticProblem:
@@ -84,13 +85,17 @@ class StaticProblem:
         for i, bound in enumerate(STATE_BOUNDS):
             bounds[i::3] = bound
         self.state_bounds = bounds
-        self.abs_stiffness = np.abs(mesh.stiffness_dense)
+        self.abs_stiffness_band = np.abs(mesh.stiffness_band)
+        self.tables = kernel.Tables(
+            mesh.element_stiffness, mesh.shape_h, mesh.shape_theta, mesh.force_h,
+            mesh.force_theta, mesh.jacobian_shapes, self.camber, self.half_width,
+            self.weight_scale, mesh.stiffness_band)
         self._set_floor_bound()
 
     def _set_floor_bound(self) -> None:
         #: upper bound of :meth:`residual_floor` over every state (|u| at its bounds) [-]
-        self.floor_bound = 2.5e-16 * float(np.max((self.abs_stiffness @ self.state_bounds)
-                                                  * self.row_scale))
+        self.floor_bound = kernel.scaled_floor(self.abs_stiffness_band, self.state_bounds,
+                                               self.state_bounds, self.row_scale)
 
     def _set_load(self, Fz: float, My: float) -> None:
         self.newton_iterations = 0  # all Newton iterations spent on this problem (diagnostics)
@@ -115,56 +120,22 @@ class StaticProblem:
 
     def point_state(self, u) -> PointState:
         """h, theta, the strip integrals and the weight term at the quadrature points."""
-        return self._point_state(u[self.mesh.dofs])
-
-    def _point_state(self, u_elements) -> PointState:
-        m = self.mesh
-        h = (u_elements @ m.shape_h).ravel()
-        theta = (u_elements @ m.shape_theta).ravel()
-        cos, sin = np.cos(theta), np.sin(theta)
-        a = (h - self.camber) * cos
-        _, _, d1, d2, d3 = contact_moments(a, sin, self.half_width)
-        k = self.k
-        return PointState(h, theta, cos, sin, (d1, d2, d3), k * (a * d1 - sin * d2),
-                          k * (a * d2 - sin * d3), self.weight_scale * cos)
+        return self.residual(u, 0.0)[1]
 
     def residual(self, u, Mx: float) -> tuple[np.ndarray, PointState]:
         """Global residual [N, N m] and the point state it was computed from."""
-        m = self.mesh
-        u_elements = u[m.dofs]
-        state = self._point_state(u_elements)
-        shape = m.x.shape
-        element = (np.matmul(m.element_stiffness, u_elements[:, :, None])[:, :, 0]
-                   + (state.F - state.weight_normal).reshape(shape) @ m.force_h
-                   - state.T.reshape(shape) @ m.force_theta)
-        R = np.bincount(m.dofs_flat, weights=element.ravel(), minlength=m.n_dofs)
-        return R - (self.applied + Mx * self.f_mx), state
+        R, values = kernel.residual(u, float(Mx), self.k, self.applied, self.f_mx, self.tables)
+        return R, PointState(values)
 
     def jacobian(self, state: PointState) -> np.ndarray:
         """dR/du in LAPACK band storage (2 BAND + 1, n_dofs)."""
-        # dF/da = k d1, dF/db = -k d2, dT/da = k d2, dT/db = -k d3; da/dtheta = -(h - c) sin,
-        # db/dtheta = cos; the quadrature weights are in mesh.jacobian_shapes
-        k, (d1, d2, d3) = self.k, state.moments
-        cos, sin = state.cos, state.sin
-        lever = (state.h - self.camber) * sin  # -da/dtheta
-        k_cos = k * cos
-        m = self.mesh
-        coefficients = np.stack([
-            d1 * k_cos,
-            self.weight_scale * sin - k * (d1 * lever + d2 * cos),
-            -d2 * k_cos,
-            k * (d2 * lever + d3 * cos),
-        ]).reshape(4, *m.x.shape).transpose(1, 0, 2).reshape(m.n_elements, -1)
-        size = (2 * BAND + 1) * m.n_dofs
-        snow = np.bincount(m.band_index, weights=(coefficients @ m.jacobian_shapes).ravel(),
-                           minlength=size)
-        return m.stiffness_band + snow.reshape(2 * BAND + 1, m.n_dofs)
+        return kernel.jacobian(state.values, self.k, self.tables)
 
     def residual_floor(self, u) -> float:
         """Round-off floor of the scaled residual: 2.5e-16 |K| |u| with |u| clipped to
         :data:`STATE_BOUNDS`, so a runaway iterate cannot lower the bar it has to pass."""
-        clipped = np.minimum(np.abs(u), self.state_bounds)
-        return 2.5e-16 * float(np.max((self.abs_stiffness @ clipped) * self.row_scale))
+        return kernel.scaled_floor(self.abs_stiffness_band, u, self.state_bounds,
+                                   self.row_scale)
 
     def scaled_norm(self, R, u, theta_target: float | None) -> float:
         """Euclidean norm of the scaled residual (plus the edge-angle constraint)."""

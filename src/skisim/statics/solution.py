@@ -40,6 +40,27 @@ class OutputGrid:
     edge_y: np.ndarray  #: loaded edge projected on the snow, across [m]
 
 
+_STATIONS: dict = {}
+
+
+def _output_stations(mesh, solver):
+    """The output stations of ``mesh`` at the solver's resolution, cached per mesh: xi [m],
+    their elements' unknowns and shape functions (:meth:`BeamMesh.station_shapes`), the
+    half-width [m] and the camber [m] there."""
+    n = solver.n_elements * solver.output_per_element + 1
+    key = (id(mesh), n)
+    hit = _STATIONS.get(key)
+    if hit is None or hit[0] is not mesh:
+        if len(_STATIONS) > 32:
+            _STATIONS.clear()
+        ski = mesh.ski
+        xi = np.linspace(0.0, ski.length, n)
+        hit = (mesh, xi, *mesh.station_shapes(xi), ski.width_at(xi) / 2,
+               ski.interp("camber", xi))
+        _STATIONS[key] = hit
+    return hit[1:]
+
+
 @dataclass(frozen=True)
 class PressureSolution:
     """A certified static solution (see :func:`skisim.statics.solve`).
@@ -92,13 +113,10 @@ class PressureSolution:
 
     @cached_property
     def _output_grid(self) -> OutputGrid:
-        mesh, solver = self.problem.mesh, self.solver
-        ski = mesh.ski
-        xi = np.linspace(0.0, ski.length, solver.n_elements * solver.output_per_element + 1)
-        ev = mesh.evaluate(self.u, xi)
-        h, theta = ev["h"], ev["theta"]
-        w = ski.width_at(xi) / 2
-        c = ski.interp("camber", xi)
+        xi, dofs, n_h, n_theta, w, c = _output_stations(self.problem.mesh, self.solver)
+        values = self.u[dofs]
+        h = np.einsum("xj,xj->x", n_h, values)
+        theta = np.einsum("xj,xj->x", n_theta, values)
         a, b = (h - c) * np.cos(theta), np.sin(theta)
         lower = np.where(theta >= 0, -1.0, 1.0)
         edge_y = (h - c) * np.sin(theta) + lower * w * np.cos(theta)

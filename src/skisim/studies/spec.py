@@ -252,17 +252,20 @@ def resolve_cases(study: Study, resolver: Callable[[str | dict, dict], dict] | N
                 base = tomllib.loads(Path(base).read_text(encoding="utf-8"))
             except (OSError, tomllib.TOMLDecodeError) as exc:
                 raise SpecError("base", study.base, f"cannot be read as TOML: {exc}") from exc
+    from skisim.io.config import section_memo
+
     configs = []
-    for index, overrides in enumerate(study.cases):
-        try:
-            if resolver is None:
-                config = resolve_with_config_loader(base, overrides, tuple(extra_overrides),
-                                                    study.command)
-            else:
-                config = resolver(study.base, overrides)
-        except SpecError as exc:
-            where = ", ".join(f"{k}={v!r}" for k, v in overrides.items()) or "base config"
-            raise SpecError(exc.field, exc.value,
-                            f"{exc.reason} (study case {index}: {where})") from exc
-        configs.append(config)
+    with section_memo():  # the cases share most sections: each distinct one validated once
+        for index, overrides in enumerate(study.cases):
+            try:
+                if resolver is None:
+                    config = resolve_with_config_loader(base, overrides, tuple(extra_overrides),
+                                                        study.command)
+                else:
+                    config = resolver(study.base, overrides)
+            except SpecError as exc:
+                where = ", ".join(f"{k}={v!r}" for k, v in overrides.items()) or "base config"
+                raise SpecError(exc.field, exc.value,
+                                f"{exc.reason} (study case {index}: {where})") from exc
+            configs.append(config)
     return configs
