@@ -23,6 +23,7 @@ import contextlib
 import datetime as _dt
 import json
 import os
+import secrets
 import socket
 import tempfile
 import threading
@@ -70,14 +71,40 @@ def _fsync_directory(directory: Path) -> None:
         os.close(fd)
 
 
+_TEMPORARY_FLAGS = (os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+                    | getattr(os, "O_BINARY", 0))
+
+
+def _new_temporary(target: Path) -> tuple[int, str]:
+    """Create ``.<name>.<pid><random><suffix>`` beside ``target`` (its directory made if
+    missing) with O_EXCL, so the name is this writer's alone, and the umask's permissions:
+    (open descriptor, name). Like ``tempfile.mkstemp`` but without its per-call overhead and
+    its 0600 mode (the study cache writes one small file per case)."""
+    suffix = target.suffix or ".tmp"
+    for attempt in range(100):
+        name = os.path.join(target.parent,
+                            f".{target.name}.{os.getpid()}{secrets.token_hex(4)}{suffix}")
+        try:
+            return os.open(name, _TEMPORARY_FLAGS, 0o666), name
+        except FileExistsError:
+            continue
+        except FileNotFoundError:
+            if attempt:
+                raise
+            target.parent.mkdir(parents=True, exist_ok=True)
+            try:
+                return os.open(name, _TEMPORARY_FLAGS, 0o666), name
+            except FileExistsError:
+                continue
+    raise FileExistsError(f"no unused temporary name beside {target}")
+
+
 @contextlib.contextmanager
 def _staged(target: Path, fsync: bool, reopen: bool) -> Iterator[tuple[int, str]]:
     """A new temporary file beside ``target`` as (open descriptor, name); on success it gets the
     umask's permissions, is fsync-ed (through the descriptor, or reopened by name when the body
     wrote it by name) and replaces ``target``; on failure it is removed."""
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
-                                suffix=target.suffix or ".tmp")
+    fd, name = _new_temporary(target)
     try:
         try:
             yield fd, name
@@ -85,8 +112,8 @@ def _staged(target: Path, fsync: bool, reopen: bool) -> Iterator[tuple[int, str]
                 os.close(fd)
                 fd = -1
                 fd = os.open(name, os.O_RDWR)
-            if hasattr(os, "fchmod"):  # POSIX
-                os.fchmod(fd, _file_mode())
+                if hasattr(os, "fchmod"):  # POSIX: a file the body created has its own mode
+                    os.fchmod(fd, _file_mode())
             if fsync:
                 os.fsync(fd)
         finally:
