@@ -135,3 +135,32 @@ def test_batch_matches_single_solves(xt165):
         assert got["peak_pressure_Pa"] == pytest.approx(single["peak_pressure_Pa"], rel=1e-6)
     with pytest.raises(SpecError):
         solve_batch(xt165, snow, loads)
+
+
+@pytest.mark.parametrize("k, fz, deg", [(2e7, 800.0, 5.0), (1e8, 1500.0, 25.0),
+                                        (5e8, 2500.0, 50.0), (1e9, 300.0, 12.0)])
+def test_fast_path_lands_on_the_root_of_the_bracketed_search(xt165, k, fz, deg, monkeypatch):
+    """The fast path (one edge-angle solve at 45 deg, then Newton in Mx mode) takes one path
+    point and finds the same root as the bracketed search along the path, which it skips."""
+    from skisim.statics import moment_mode
+
+    snow = Snow(k=k)
+    theta = math.radians(deg)
+    Mx = solve(xt165, snow, StaticLoad(Fz=fz, My=10.0, edge_angle=theta)).Mx
+    points = []
+    hold_at = moment_mode.hold_at
+
+    def counted(*args, **kwargs):
+        points.append(args[1])
+        return hold_at(*args, **kwargs)
+
+    monkeypatch.setattr(moment_mode, "hold_at", counted)
+    fast = solve(xt165, snow, StaticLoad(Fz=fz, My=10.0, Mx=Mx))
+    assert len(points) == 1
+    monkeypatch.setattr(moment_mode, "DIRECT_MAX_ANGLE", -1.0)  # the fast path off
+    points.clear()
+    bracketed = solve(xt165, snow, StaticLoad(Fz=fz, My=10.0, Mx=Mx))
+    assert len(points) > 1
+    assert abs(fast.edge_angle - theta) < 1e-8
+    assert abs(fast.edge_angle - bracketed.edge_angle) < 1e-9
+    assert fast.holding_stiffness() > 0

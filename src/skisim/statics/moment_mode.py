@@ -47,6 +47,16 @@ MOMENT_TOLERANCE = 1e-9
 #: First edge angle visited: Mx(theta) is flat in the middle of the range, so one Newton step
 #: on theta from here lands near the root for every design tried. [rad]
 FIRST_ANGLE = math.radians(45.0)
+#: The fast path (:func:`_direct`) is tried where the first point's tangent predicts an angle
+#: below this (above, Mx(theta) is so flat that Newton in Mx mode from the predictor stalls). [rad]
+DIRECT_MAX_ANGLE = math.radians(58.0)
+#: Lowest angle of the fast path's predictor (the tangent line's root can lie below zero). [rad]
+DIRECT_MIN_ANGLE = math.radians(3.0)
+#: Below this predicted angle the fast path starts from the conforming shape at that angle
+#: instead of the first point's tangent. [rad]
+DIRECT_CONFORMING_BELOW = math.radians(30.0)
+#: Newton iterations of the fast path before the bracketed search takes over.
+DIRECT_ITERATIONS = 16
 #: Largest step in theta of one predictor step. [rad]
 MAX_PREDICTOR_STEP = math.radians(20.0)
 
@@ -120,6 +130,28 @@ def _polish(problem, Mx, point: HoldingPoint, tolerance, max_iterations):
         return None
     close = abs(problem.theta_b(result.u) - theta) < 10 * POLISH_RANGE
     return result if close and _on_stable_branch(problem, result) else None
+
+
+def _direct(problem, Mx, first: HoldingPoint | None, tolerance, max_iterations):
+    """The fast path: Newton in Mx mode from the first point's tangent predictor at the
+    tangent line's root (from the conforming shape there, at least :data:`DIRECT_MIN_ANGLE`,
+    if the root lies below :data:`DIRECT_CONFORMING_BELOW`), tried where that root lies below
+    :data:`DIRECT_MAX_ANGLE`; None unless it converges within :data:`DIRECT_ITERATIONS` onto
+    the stable branch."""
+    if first is None or not first.slope > 0:
+        return None
+    theta = first.theta + (Mx - first.Mx) / first.slope
+    if not theta < DIRECT_MAX_ANGLE:
+        return None
+    if theta < DIRECT_CONFORMING_BELOW:  # far below the first point: its tangent misleads
+        u = conforming_start(problem, max(theta, DIRECT_MIN_ANGLE))
+    else:
+        u, _ = first.predict(theta)
+    try:
+        result = newton(problem, u, Mx, None, tolerance, min(max_iterations, DIRECT_ITERATIONS))
+    except SolverError:
+        return None
+    return result if _on_stable_branch(problem, result) else None
 
 
 def _fold(problem, lo: HoldingPoint, theta_past: float, tolerance, max_iterations):
@@ -252,6 +284,9 @@ def solve_for_moment(problem: StaticProblem, Mx: float, tolerance: float,
         first = hold_at(problem, FIRST_ANGLE, coarse, max_iterations)
     except SolverError:
         first = None
+    direct = _direct(problem, Mx, first, tolerance, max_iterations)
+    if direct is not None:
+        return direct
     lo, hi = _bracket(problem, Mx, first, coarse, max_iterations)
     near = _refine(problem, Mx, lo, hi, coarse, max_iterations, POLISH_RANGE)
     polished = _polish(problem, Mx, near, tolerance, max_iterations)
