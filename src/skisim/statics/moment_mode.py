@@ -37,10 +37,10 @@ from .starts import MAX_ROLL, conforming_start, rigid_start
 #: Newton iterations of the Mx-mode polish before the bracketing goes on instead.
 POLISH_ITERATIONS = 8
 #: Newton steps on theta below this go to the Mx-mode polish. [rad]
-POLISH_RANGE = 2e-3
+POLISH_RANGE = 1e-2
 #: Tolerance of the intermediate edge-angle solves of the bracketing (the polish then converges
 #: to the solver's tolerance). [-]
-COARSE_TOLERANCE = 1e-7
+COARSE_TOLERANCE = 1e-4
 #: Relative tolerance on the moment balance of the bracketing (of Fz w_max); the Mx-mode
 #: Newton polish then balances Mx to the solver tolerance.
 MOMENT_TOLERANCE = 1e-9
@@ -48,7 +48,8 @@ MOMENT_TOLERANCE = 1e-9
 #: on theta from here lands near the root for every design tried. [rad]
 FIRST_ANGLE = math.radians(45.0)
 #: The fast path (:func:`_direct`) is tried where the first point's tangent predicts an angle
-#: below this (above, Mx(theta) is so flat that Newton in Mx mode from the predictor stalls). [rad]
+#: below this (above, Mx(theta) is convex up to near the fold and Newton in Mx mode from the
+#: 45 deg tangent overshoots and stalls). [rad]
 DIRECT_MAX_ANGLE = math.radians(58.0)
 #: Lowest angle of the fast path's predictor (the tangent line's root can lie below zero). [rad]
 DIRECT_MIN_ANGLE = math.radians(3.0)
@@ -56,9 +57,9 @@ DIRECT_MIN_ANGLE = math.radians(3.0)
 #: instead of the first point's tangent. [rad]
 DIRECT_CONFORMING_BELOW = math.radians(30.0)
 #: Newton iterations of the fast path before the bracketed search takes over.
-DIRECT_ITERATIONS = 16
+DIRECT_ITERATIONS = 10
 #: Largest step in theta of one predictor step. [rad]
-MAX_PREDICTOR_STEP = math.radians(20.0)
+MAX_PREDICTOR_STEP = math.radians(15.0)
 
 
 @dataclass(frozen=True)
