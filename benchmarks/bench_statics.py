@@ -159,37 +159,51 @@ def seed_case() -> None:
     print(f"  solve_pressure() with the Dataset  : {t_dataset * 1e3:7.2f} ms")
 
 
+def _best_time(function, repeat: int = 3) -> tuple[float, object]:
+    """Smallest wall time of ``repeat`` calls (a preempted call on a shared machine would
+    otherwise set the worst case) and the last result."""
+    best, result = math.inf, None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        result = function()
+        best = min(best, time.perf_counter() - t0)
+    return best, result
+
+
 def random_designs(n: int) -> None:
     rng = np.random.default_rng(2026)
     base = skisim.ski_preset("xt165")
-    ratios, t_edge, t_moment, failures = [], [], [], 0
+    ratios, t_edge, t_moment, iteration_ratios, failures = [], [], [], [], 0
     for _ in range(n):
         ski = base.scaled(EI=rng.uniform(0.5, 2), GJ=rng.uniform(0.5, 2))
         ski = ski.replace(width=base.width * rng.uniform(0.8, 1.2))
         snow = Snow(k=10 ** rng.uniform(7, 9))
         fz, my = rng.uniform(300, 3000), rng.uniform(-50, 50)
         theta = math.radians(rng.uniform(2, 80))
-        solve(ski, snow, StaticLoad(Fz=fz, My=my, edge_angle=theta))  # mesh built, untimed
-        t0 = time.perf_counter()
-        by_angle = solve(ski, snow, StaticLoad(Fz=fz, My=my, edge_angle=theta))
-        t1 = time.perf_counter()
+        by_angle_load = StaticLoad(Fz=fz, My=my, edge_angle=theta)
+        solve(ski, snow, by_angle_load)  # mesh built, untimed
+        edge_time, by_angle = _best_time(lambda: solve(ski, snow, by_angle_load))  # noqa: B023
+        by_moment_load = StaticLoad(Fz=fz, My=my, Mx=by_angle.Mx)
         try:
-            solve(ski, snow, StaticLoad(Fz=fz, My=my, Mx=by_angle.Mx))
+            moment_time, by_moment = _best_time(
+                lambda: solve(ski, snow, by_moment_load))  # noqa: B023
         except Exception:  # noqa: BLE001 - counted and reported
             failures += 1
             continue
-        t2 = time.perf_counter()
-        t_edge.append(t1 - t0)
-        t_moment.append(t2 - t1)
-        ratios.append((t2 - t1) / (t1 - t0))
+        t_edge.append(edge_time)
+        t_moment.append(moment_time)
+        ratios.append(moment_time / edge_time)
+        iteration_ratios.append(by_moment.iterations / by_angle.iterations)
     print(f"{n} random designs (EI, GJ x 0.5-2, width x 0.8-1.2, k 1e7-1e9, Fz 300-3000 N, "
-          f"My +-50 N m, theta 2-80 deg), {failures} failures")
+          f"My +-50 N m, theta 2-80 deg), {failures} failures; best of 3 timings each")
     print(f"  edge-angle mode: median {statistics.median(t_edge) * 1e3:6.2f} ms, "
           f"worst {max(t_edge) * 1e3:6.2f} ms")
     print(f"  Mx mode        : median {statistics.median(t_moment) * 1e3:6.2f} ms, "
           f"worst {max(t_moment) * 1e3:6.2f} ms")
     print(f"  Mx / edge time per design: median {statistics.median(ratios):.2f}x, "
           f"worst {max(ratios):.2f}x  (goal 2x / 5x)")
+    print(f"  Mx / edge Newton iterations: median {statistics.median(iteration_ratios):.2f}x, "
+          f"worst {max(iteration_ratios):.2f}x")
 
 
 def sweep_loads(n: int) -> list[StaticLoad]:
