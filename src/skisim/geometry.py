@@ -42,18 +42,11 @@ def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
     scale = max(np.ptp(x), np.ptp(y)) or 1.0
     u = np.ascontiguousarray((x - mx) / scale)
     v = np.ascontiguousarray((y - my) / scale)
-    # (nearly) collinear points: the smallest singular value of the centred cloud measures the
-    # sagitta; below 1e-10 of the extent the radius exceeds ~1e9 extents: call it a line
-    if np.linalg.svd(np.column_stack([u, v]), compute_uv=False)[-1] < 1e-10 * np.sqrt(x.size):
+    status, (uc, vc, r) = _algebraic_fit(u, v)
+    if status == COLLINEAR:
         return float("nan"), float("nan"), float("inf"), 0.0
-    A = np.column_stack([u, v, np.ones_like(u)])
-    rhs = -(u * u + v * v)
-    sol, *_ = np.linalg.lstsq(A, rhs, rcond=None)
-    uc, vc = -sol[0] / 2, -sol[1] / 2
-    r2 = uc * uc + vc * vc - sol[2]
-    if not np.isfinite(r2) or r2 <= 0 or np.hypot(uc, vc) > 1e6:
+    if status == NO_CIRCLE:
         return float("nan"), float("nan"), float("inf"), float("nan")
-    r = np.sqrt(r2)
 
     converged, (uc_fit, vc_fit, r_fit) = _gauss_newton(u, v, (uc, vc, r),
                                                        10 * max(iterations, 1))
@@ -80,6 +73,66 @@ def fit_circle(x, y, iterations: int = 20) -> tuple[float, float, float, float]:
     dist = np.hypot(u - uc, v - vc)
     rms = float(np.sqrt(np.mean((dist - r) ** 2)) * scale)
     return float(mx + uc * scale), float(my + vc * scale), float(abs(r) * scale), rms
+
+
+#: Outcomes of :func:`_algebraic_fit`.
+CIRCLE, COLLINEAR, NO_CIRCLE = 0, 1, 2
+
+
+@njit(error_model="numpy")
+def _orthogonalise(q, columns, x):
+    """x minus its projections on the first ``columns`` columns of q, twice (Gram-Schmidt with
+    re-orthogonalisation: orthogonal to round-off); returns the summed coefficients."""
+    coefficients = np.zeros(columns)
+    for _ in range(2):
+        for j in range(columns):
+            c = 0.0
+            for i in range(x.shape[0]):
+                c += q[i, j] * x[i]
+            for i in range(x.shape[0]):
+                x[i] -= c * q[i, j]
+            coefficients[j] += c
+    return coefficients
+
+
+@njit(error_model="numpy")
+def _algebraic_fit(u, v):
+    """The start of the fit on centred, scaled coordinates: (status, (uc, vc, r)).
+
+    (Nearly) collinear points: the smallest singular value of the centred cloud [u v] measures
+    the sagitta; below 1e-10 sqrt(n) the radius exceeds ~1e9 extents: COLLINEAR. Otherwise the
+    algebraic (Kasa) circle x^2 + y^2 + D x + E y + F = 0 by least squares on the columns
+    [u, v, 1], both through a QR factorisation by Gram-Schmidt with re-orthogonalisation
+    (NO_CIRCLE if it has no real circle)."""
+    n = u.shape[0]
+    q = np.empty((n, 3))
+    R = np.zeros((3, 3))
+    columns = (u, v, np.ones(n))
+    for j in range(3):
+        x = columns[j].copy()
+        R[:j, j] = _orthogonalise(q, j, x)
+        norm = math.sqrt(np.sum(x * x))
+        R[j, j] = norm
+        q[:, j] = x / norm if norm > 0 else x
+        if j == 1:  # the singular values of the 2 x 2 triangle R[:2, :2] (LAPACK dlas2)
+            a, b, c = abs(R[0, 0]), abs(R[0, 1]), abs(R[1, 1])
+            largest = 0.5 * (math.sqrt((a + c) ** 2 + b * b) + math.sqrt((a - c) ** 2 + b * b))
+            smallest = a * c / largest if largest > 0 else 0.0
+            if smallest < 1e-10 * math.sqrt(n):
+                return COLLINEAR, (np.nan, np.nan, np.inf)
+    rhs = -(u * u + v * v)
+    z = _orthogonalise(q, 3, rhs)
+    sol = np.zeros(3)
+    for j in range(2, -1, -1):
+        value = z[j]
+        for c in range(j + 1, 3):
+            value -= R[j, c] * sol[c]
+        sol[j] = value / R[j, j]
+    uc, vc = -sol[0] / 2, -sol[1] / 2
+    r2 = uc * uc + vc * vc - sol[2]
+    if not np.isfinite(r2) or r2 <= 0 or math.hypot(uc, vc) > 1e6:
+        return NO_CIRCLE, (np.nan, np.nan, np.inf)
+    return CIRCLE, (uc, vc, math.sqrt(r2))
 
 
 @njit(error_model="numpy")

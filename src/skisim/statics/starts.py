@@ -58,6 +58,18 @@ def _node_geometry(mesh):
     return hit[1:]
 
 
+def _gradient(f, x):
+    """``numpy.gradient(f, x)`` (second order inside, first order at the ends) without its
+    per-call overhead (the start of every edge-angle solve)."""
+    dx1, dx2 = x[1:-1] - x[:-2], x[2:] - x[1:-1]
+    out = np.empty_like(f)
+    out[1:-1] = ((-(dx2 / (dx1 * (dx1 + dx2)))) * f[:-2] + ((dx2 - dx1) / (dx1 * dx2)) * f[1:-1]
+                 + (dx1 / (dx2 * (dx1 + dx2))) * f[2:])
+    out[0] = (f[1] - f[0]) / (x[1] - x[0])
+    out[-1] = (f[-1] - f[-2]) / (x[-1] - x[-2])
+    return out
+
+
 def conforming_start(problem: StaticProblem, theta: float) -> np.ndarray:
     """The ski bent to the snow with a uniform edge penetration between its contact points
     (the fully conforming, "Howe" shape) at a uniform edge angle ``theta`` [rad]."""
@@ -76,7 +88,7 @@ def conforming_start(problem: StaticProblem, theta: float) -> np.ndarray:
         h[front] = h_in[-1] + slope_s * (x[front] - xi_in[-1])
     u = np.zeros(m.n_dofs)
     u[0::3] = h
-    u[1::3] = np.gradient(h, x)
+    u[1::3] = _gradient(h, x)
     u[2::3] = theta
     return u
 
