@@ -8,8 +8,9 @@ time and the median CPU time (user + system of the child) [s]:
 - ``skisim ski --json --no-plot``;
 - ``python -c "import skisim.api"``;
 - the floor: the interpreter alone and the imports the pressure case cannot avoid (numpy,
-  scipy.linalg for the statics' LAPACK calls, scipy.optimize for the circle fit and the
-  statics' root finding) and those it avoids when its caches are warm (pint, numba, xarray).
+  scipy.linalg, scipy.optimize for the statics' root finding, numba for the compiled statics
+  kernels, whose cached machine code it then loads) and those it avoids when its caches are
+  warm (pint, xarray).
 
 ``--baseline SRC`` runs every skisim command twice, with ``PYTHONPATH=SRC`` (another checkout's
 ``src``, e.g. ``git worktree add /tmp/main main`` -> ``/tmp/main/src``) and with this
