@@ -13,7 +13,8 @@ Two solutions are implemented:
 
 * :func:`layered_rectangle_gj` - the series of a rectangle of full-width horizontal layers:
   a sine series across the width, exact (exponentials) in each layer across the thickness,
-  plus the exact asymptotic tail of the series.
+  plus the exact asymptotic tail of the series; each term's layer problem is a tridiagonal
+  system in the interface values, solved for all stations and terms in one sweep.
 * :func:`prandtl_fd_gj` - a cell-centred finite-volume solve of the same equation on a
   rectangular grid aligned with the material boundaries (edges, sidewalls), with
   scipy.sparse.
@@ -102,7 +103,7 @@ def _odd_power_tail(power: float, n_terms: int) -> float:
 
 
 def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
-                         tail_correction: bool = True) -> np.ndarray:
+                         tail_correction: bool = True, solver: str = "tridiagonal") -> np.ndarray:
     """Torsional stiffness of a rectangle of full-width horizontal layers (series solution).
 
     Parameters
@@ -120,6 +121,13 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
     tail_correction : bool
         Add the asymptotic sum of the omitted terms (see Notes) at the stations where it is
         valid (alpha_N t_min >= 2).
+    solver : {"tridiagonal", "dense"}
+        How each term's layer problem is solved: ``"tridiagonal"`` (default) for the values
+        of phi_m at the interfaces, a symmetric, strictly diagonally dominant tridiagonal
+        system solved by one elimination sweep over the layers for all stations and terms at
+        once; ``"dense"`` the original 2k x 2k system of the layer coefficients by
+        ``numpy.linalg.solve`` (kept as the reference; the same GJ to round-off, about 20
+        times slower).
 
     Returns
     -------
@@ -129,19 +137,33 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
     Notes
     -----
     With y in [0, b] across and alpha_m = m pi / b, Phi = sum_{m odd} phi_m(z) sin(alpha_m y),
-    the source expanded as 1 = sum (4 / (m pi)) sin(alpha_m y). In layer k (local coordinate
-    s in [0, t_k]) the ODE phi'' - alpha^2 phi = -8 G_k / (m pi) is solved exactly:
+    the source expanded as 1 = sum (4 / (m pi)) sin(alpha_m y). In each layer k the ODE
+    phi'' - alpha^2 phi = -8 G_k / (m pi) is solved exactly, phi_m = 0 at the base and the top,
+    phi_m and phi_m' / G continuous at each interface. With c = 8 / (m pi alpha^2) and
+    u = phi_m / c, u = G_k + v in layer k, v'' = alpha^2 v.
 
-        phi_m / c = G_k + A_k C(s) + B_k S(s),   c = 8 / (m pi alpha^2),
+    Tridiagonal form: with the interface values U_j of u (U_0 = U_k = 0) and x_k = alpha t_k,
+    v in layer k is [v_a sinh(alpha (t_k - s)) + v_b sinh(alpha s)] / sinh(x_k), so the flux
+    u' / G at its ends is linear in its two end values and flux continuity at interface j
+    (layer j - 1 below, layer j above) reads
+
+        U_j (coth x_{j-1} / G_{j-1} + coth x_j / G_j) - U_{j-1} csch x_{j-1} / G_{j-1}
+            - U_{j+1} csch x_j / G_j = th_{j-1} + th_j,      th_k = tanh(x_k / 2)
+
+    (coth > csch: strictly diagonally dominant, so elimination without pivoting is stable;
+    zero-thickness levels carry no shear and are dropped). The layer integral is
+    int u ds = G_k t_k + (U_a + U_b - 2 G_k) th_k / alpha.
+
+    Dense form (``solver="dense"``): in layer k (local coordinate s in [0, t_k])
+
+        u = G_k + A_k C(s) + B_k S(s),
         C = cosh(alpha (s - t_k/2)) / cosh(alpha t_k/2),
         S = sinh(alpha (s - t_k/2)) / cosh(alpha t_k/2)
 
-    (bounded by 1 for large alpha t and independent for small alpha t, so the system stays well
-    conditioned for thin and for very wide sections). phi_m = 0 at the base and the top;
-    phi_m and phi_m' / G continuous at each interface; a banded 2k x 2k system per term, solved
-    for all stations and terms at once. Then, with th_k = tanh(alpha t_k / 2),
+    (bounded by 1 for large alpha t and independent for small alpha t), a banded 2k x 2k system
+    per term; int u ds = G_k t_k + A_k 2 th_k / alpha. Either way
 
-        GJ = sum_m (4 b / (m pi)) c sum_k [G_k t_k + A_k 2 th_k / alpha].
+        GJ = sum_m (4 b / (m pi)) c sum_k int u ds.
 
     Tail: for alpha t_k >> 1 each term tends to 32 b^3 S1 / (m pi)^4 - 32 b^4 S2 / (m pi)^5 with
     S1 = sum G_k t_k and S2 = G_bottom + G_top + sum_interfaces (G_k - G_k+1)^2 / (G_k + G_k+1)
@@ -151,6 +173,8 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
     1e-9), so the number of terms is raised to reach that. The one-layer case reduces to
     Saint-Venant's rectangle.
     """
+    if solver not in ("tridiagonal", "dense"):
+        raise ValueError(f"solver must be 'tridiagonal' or 'dense', got {solver!r}")
     b = np.atleast_1d(np.asarray(width, dtype=float))
     t = np.atleast_2d(np.asarray(thickness, dtype=float))
     g_abs = np.atleast_2d(np.asarray(G, dtype=float))
@@ -164,43 +188,16 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
     g = g_abs / g_ref                                    # O(1) entries in the system
     m = 2.0 * np.arange(n_terms) + 1.0
     out = np.empty(n_st)
-    size = 2 * n_lay
-    chunk = max(1, int(2.0e6 // (n_terms * size * size)))
+    layer_integrals = _layer_integrals_tridiagonal if solver == "tridiagonal" else \
+        _layer_integrals_dense
+    width_per_chunk = n_lay if solver == "tridiagonal" else (2 * n_lay) ** 2
+    chunk = max(1, int(2.0e6 // (n_terms * width_per_chunk)))
     for start in range(0, n_st, chunk):
         sl = slice(start, min(start + chunk, n_st))
-        nb = sl.stop - sl.start
         alpha = m[None, :] * np.pi / b[sl, None]                       # (nb, N)
-        th = np.tanh(0.5 * alpha[:, :, None] * t[sl, None, :])         # (nb, N, K)
-        gk = np.broadcast_to(g[sl, None, :], (nb, n_terms, n_lay))
-        mat = np.zeros((nb, n_terms, size, size))
-        rhs = np.zeros((nb, n_terms, size))
-        # base: phi(0) = 0  (C = 1, S = -th at the bottom face)
-        mat[:, :, 0, 0] = 1.0
-        mat[:, :, 0, 1] = -th[:, :, 0]
-        rhs[:, :, 0] = -gk[:, :, 0]
-        for k in range(n_lay - 1):
-            r = 2 * k + 1
-            a0, b0, a1, b1 = 2 * k, 2 * k + 1, 2 * k + 2, 2 * k + 3
-            # phi continuous: top of layer k = bottom of layer k + 1
-            mat[:, :, r, a0] = 1.0
-            mat[:, :, r, b0] = th[:, :, k]
-            mat[:, :, r, a1] = -1.0
-            mat[:, :, r, b1] = th[:, :, k + 1]
-            rhs[:, :, r] = gk[:, :, k + 1] - gk[:, :, k]
-            # phi' / G continuous (C' / alpha = +-th, S' / alpha = 1 at the faces)
-            mat[:, :, r + 1, a0] = th[:, :, k] / gk[:, :, k]
-            mat[:, :, r + 1, b0] = 1.0 / gk[:, :, k]
-            mat[:, :, r + 1, a1] = th[:, :, k + 1] / gk[:, :, k + 1]
-            mat[:, :, r + 1, b1] = -1.0 / gk[:, :, k + 1]
-        # top: phi(t) = 0  (C = 1, S = +th at the top face)
-        mat[:, :, -1, -2] = 1.0
-        mat[:, :, -1, -1] = th[:, :, -1]
-        rhs[:, :, -1] = -gk[:, :, -1]
-        coef = np.linalg.solve(mat, rhs[..., None])[..., 0]
-        a_k = coef[..., 0::2]
-        layer_int = gk * t[sl, None, :] + a_k * 2.0 * th / alpha[:, :, None]
+        layer_sum = layer_integrals(alpha, t[sl], g[sl])               # (nb, N)
         c = 8.0 / (m[None, :] * np.pi * alpha**2)
-        terms = 4.0 * b[sl, None] / (m[None, :] * np.pi) * c * np.sum(layer_int, axis=2)
+        terms = 4.0 * b[sl, None] / (m[None, :] * np.pi) * c * layer_sum
         out[sl] = g_ref[sl, 0] * np.sum(terms, axis=1)
     if tail_correction:
         s1 = np.sum(g_abs * t, axis=1)
@@ -211,34 +208,126 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
     return out
 
 
+def _layer_integrals_tridiagonal(alpha: np.ndarray, t: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """sum_k int u ds of every station and term by the interface-value (tridiagonal) form.
+
+    Parameters
+    ----------
+    alpha : ndarray (nb, N)
+        alpha_m of each station and term. [1/m]
+    t, g : ndarray (nb, K)
+        Level thicknesses [m] and shear moduli scaled by the station's largest [-].
+
+    Returns
+    -------
+    ndarray (nb, N)
+        [m]
+    """
+    # zero-thickness levels carry nothing: move them to the top (stable), where they become
+    # padding layers whose interfaces are held at u = 0. Arrays are layer-major (K, nb, N).
+    order = np.argsort(t <= 0.0, axis=1, kind="stable")
+    t = np.take_along_axis(t, order, axis=1).T[:, :, None]               # (K, nb, 1)
+    gk = np.take_along_axis(g, order, axis=1).T[:, :, None]
+    real = t > 0.0
+    x = alpha[None, :, :] * np.where(real, t, 1.0)                       # (K, nb, N)
+    # with em = exp(-x) - 1 (accurate for small x): 1 - exp(-2x) = -em (2 + em),
+    # coth x = (1 + e^2) / (1 - e^2), csch x = 2 e / (1 - e^2)
+    em = np.expm1(-x)
+    e = 1.0 + em
+    inv = real / (-em * (2.0 + em) * gk)                                 # 1 / ((1 - e^2) G)
+    th = real * np.tanh(0.5 * x)                                         # tanh(x / 2)
+    k_diag = (1.0 + e * e) * inv                                         # coth x / G
+    k_off = 2.0 * e * inv                                                # csch x / G
+    n_lay = t.shape[0]
+    # interface j = 1 .. K-1 between layer j-1 and layer j; held at 0 where layer j is padding
+    u = np.zeros((n_lay + 1,) + alpha.shape)
+    if n_lay > 1:
+        c_prime = np.empty((n_lay - 1,) + alpha.shape)
+        r_prime = np.empty_like(c_prime)
+        for j in range(1, n_lay):
+            free = real[j]                                               # (nb, 1)
+            diag = np.where(free, k_diag[j - 1] + k_diag[j], 1.0)
+            sub = free * -k_off[j - 1]
+            rhs = free * (th[j - 1] + th[j])
+            if j > 1:
+                diag = diag - sub * c_prime[j - 2]
+                rhs = rhs - sub * r_prime[j - 2]
+            c_prime[j - 1] = -k_off[j] / diag                  # zero where layer j is padding
+            r_prime[j - 1] = rhs / diag
+        u[n_lay - 1] = r_prime[-1]
+        for j in range(n_lay - 2, 0, -1):
+            u[j] = r_prime[j - 1] - c_prime[j - 1] * u[j + 1]
+    v_sum = u[:-1] + u[1:] - 2.0 * gk                                    # v_a + v_b per layer
+    layer_int = gk * t + v_sum * th / alpha[None, :, :]
+    return np.sum(layer_int, axis=0)
+
+
+def _layer_integrals_dense(alpha: np.ndarray, t: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """sum_k int u ds by the 2K x 2K system of the layer coefficients (the reference form).
+
+    Same parameters and result as :func:`_layer_integrals_tridiagonal`."""
+    nb, n_terms = alpha.shape
+    n_lay = t.shape[1]
+    size = 2 * n_lay
+    th = np.tanh(0.5 * alpha[:, :, None] * t[:, None, :])              # (nb, N, K)
+    gk = np.broadcast_to(g[:, None, :], (nb, n_terms, n_lay))
+    mat = np.zeros((nb, n_terms, size, size))
+    rhs = np.zeros((nb, n_terms, size))
+    # base: phi(0) = 0  (C = 1, S = -th at the bottom face)
+    mat[:, :, 0, 0] = 1.0
+    mat[:, :, 0, 1] = -th[:, :, 0]
+    rhs[:, :, 0] = -gk[:, :, 0]
+    for k in range(n_lay - 1):
+        r = 2 * k + 1
+        a0, b0, a1, b1 = 2 * k, 2 * k + 1, 2 * k + 2, 2 * k + 3
+        # phi continuous: top of layer k = bottom of layer k + 1
+        mat[:, :, r, a0] = 1.0
+        mat[:, :, r, b0] = th[:, :, k]
+        mat[:, :, r, a1] = -1.0
+        mat[:, :, r, b1] = th[:, :, k + 1]
+        rhs[:, :, r] = gk[:, :, k + 1] - gk[:, :, k]
+        # phi' / G continuous (C' / alpha = +-th, S' / alpha = 1 at the faces)
+        mat[:, :, r + 1, a0] = th[:, :, k] / gk[:, :, k]
+        mat[:, :, r + 1, b0] = 1.0 / gk[:, :, k]
+        mat[:, :, r + 1, a1] = th[:, :, k + 1] / gk[:, :, k + 1]
+        mat[:, :, r + 1, b1] = -1.0 / gk[:, :, k + 1]
+    # top: phi(t) = 0  (C = 1, S = +th at the top face)
+    mat[:, :, -1, -2] = 1.0
+    mat[:, :, -1, -1] = th[:, :, -1]
+    rhs[:, :, -1] = -gk[:, :, -1]
+    coef = np.linalg.solve(mat, rhs[..., None])[..., 0]
+    a_k = coef[..., 0::2]
+    layer_int = gk * t[:, None, :] + a_k * 2.0 * th / alpha[:, :, None]
+    return np.sum(layer_int, axis=2)
+
+
 def _thinnest_run(thickness: np.ndarray, G: np.ndarray) -> np.ndarray:
     """Thickness of the thinnest run of adjacent levels of equal G at each station. [m]
 
     Levels of the same material (a layer split by an insert's top, zero-height levels) form one
     layer for the stress function; only jumps of G create boundary layers."""
-    out = np.empty(thickness.shape[0])
-    for i, (t_row, g_row) in enumerate(zip(thickness, G, strict=True)):
-        runs, current = [], t_row[0]
-        for k in range(1, t_row.size):
-            if g_row[k] == g_row[k - 1] or t_row[k] == 0:
-                current += t_row[k]
-            else:
-                runs.append(current)
-                current = t_row[k]
-        runs.append(current)
-        runs = [r for r in runs if r > 0]
-        out[i] = min(runs)
-    return out
+    n, n_lev = thickness.shape
+    # a run ends before level k where G jumps and level k has thickness
+    breaks = (G[:, 1:] != G[:, :-1]) & (thickness[:, 1:] != 0)
+    run = np.concatenate([np.zeros((n, 1), dtype=int), np.cumsum(breaks, axis=1)], axis=1)
+    runs = np.zeros((n, n_lev))
+    rows = np.broadcast_to(np.arange(n)[:, None], (n, n_lev))
+    np.add.at(runs, (rows, run), thickness)                 # level order: sequential sums
+    return np.min(np.where(runs > 0, runs, np.inf), axis=1)
 
 
 def _boundary_layer_sum(thickness: np.ndarray, G: np.ndarray) -> np.ndarray:
     """S2 = G_bottom + G_top + sum over interfaces (dG)^2 / (G_k + G_k+1), zero-thickness
     levels skipped. [Pa]"""
-    out = np.empty(thickness.shape[0])
-    for i, (t_row, g_row) in enumerate(zip(thickness, G, strict=True)):
-        g_nz = g_row[t_row > 0]
-        out[i] = g_nz[0] + g_nz[-1] + np.sum(np.diff(g_nz) ** 2 / (g_nz[1:] + g_nz[:-1]))
-    return out
+    order = np.argsort(thickness <= 0, axis=1, kind="stable")   # levels with thickness first
+    g = np.take_along_axis(G, order, axis=1)
+    real = np.take_along_axis(thickness, order, axis=1) > 0
+    n_real = np.sum(real, axis=1)
+    top = np.take_along_axis(g, (n_real - 1)[:, None], axis=1)[:, 0]
+    pair = real[:, 1:]
+    jump = np.where(pair, np.diff(g, axis=1) ** 2 / np.where(pair, g[:, 1:] + g[:, :-1], 1.0),
+                    0.0)
+    return g[:, 0] + top + np.sum(jump, axis=1)
 
 
 def _refine(edges: np.ndarray, cell_size: float) -> tuple[np.ndarray, np.ndarray]:
