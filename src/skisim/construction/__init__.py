@@ -6,6 +6,8 @@ Pure functions on numpy/scipy. The main entry points:
   section onto a :class:`~skisim.specs.construction.Construction` (named materials from the
   mapping passed in, e.g. :func:`packaged_materials`);
 - :func:`ski_preset`, :func:`ski_preset_construction` - the packaged presets (cached);
+- :class:`SplineCoreProfile` - the spline form of the core thickness profile (PCHIP through
+  control points; ``core.form = "spline"`` in the config);
 - :func:`build_ski` - Construction -> :class:`~skisim.specs.Ski` tables;
 - :func:`ski_summary` - plain-number summary of any Ski;
 - :func:`ski_inertia` - mass, centre of gravity and inertia tensor of any Ski.
@@ -25,7 +27,14 @@ from .planform import (
     width,
 )
 from .presets import packaged_materials, ski_preset, ski_preset_construction
-from .profiles import camber_height, core_thickness
+from .profiles import (
+    CORE_FORMS,
+    SplineCoreProfile,
+    camber_height,
+    core_key_stations,
+    core_min_thickness,
+    core_thickness,
+)
 from .schema import construction_from_dict
 from .section import SectionGrid, central_column_levels, section_grid, section_properties
 from .torsion import (
@@ -36,13 +45,17 @@ from .torsion import (
 )
 
 __all__ = [
+    "CORE_FORMS",
     "DEFAULT_STATIONS",
     "SectionGrid",
+    "SplineCoreProfile",
     "build_ski",
     "camber_height",
     "central_column_levels",
     "construction_from_dict",
     "contact_length",
+    "core_key_stations",
+    "core_min_thickness",
     "core_thickness",
     "half_width",
     "layered_rectangle_gj",

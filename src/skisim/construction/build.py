@@ -10,7 +10,7 @@ from skisim.specs.ski import Ski
 
 from .inertia import ski_inertia
 from .planform import width as planform_width
-from .profiles import camber_height, core_thickness
+from .profiles import camber_height, core_key_stations, core_thickness
 from .section import central_column_levels, section_grid, section_properties
 from .torsion import layered_rectangle_gj, prandtl_fd_gj
 
@@ -53,9 +53,9 @@ def insert_factor_stations(construction: Construction, n_samples: int) -> np.nda
     """Stations where the FD insert factor is sampled: the key points of plan form and core
     profile, three more in each end zone, plus uniform fill, ``n_samples`` in all (at least
     the key points). [m]"""
-    p, c = construction.planform, construction.core
-    keys = {0.0, p.tail_contact_xi, p.waist_xi, p.shovel_contact_xi, p.length, c.tail_xi,
-            c.plateau_start_xi, c.plateau_end_xi, c.shovel_xi}
+    p = construction.planform
+    keys = {0.0, p.tail_contact_xi, p.waist_xi, p.shovel_contact_xi, p.length,
+            *core_key_stations(construction.core)}
     # the width changes fastest towards the ends (elliptic taper): sample those zones densely
     for frac in (0.5, 0.75, 0.9):
         keys.add(p.tail_contact_xi * (1.0 - frac))

@@ -17,14 +17,18 @@ Schema (all values SI, already converted from unit strings by the config layer):
     shovel_contact_width = 0.120         #   edge points) ...
     # sidecut_radius = 12.5              # ... OR the radius [m] (lowest point at the waist)
 
-    [core]                               # required: core thickness profile
-    plateau_thickness = 0.0095           # [m]
+    [core]                               # required: core thickness profile, EITHER the
+    plateau_thickness = 0.0095           #   plateau form (form = "plateau", the default) [m]
     plateau_start_xi = 0.55              # [m]
     plateau_end_xi = 0.95                # [m]
     tail_thickness = 0.0012              # [m] reached at tail_xi, constant behind it
     tail_xi = 0.0                        # [m] (xt165: the tail end)
     shovel_thickness = 0.0015            # [m] reached at shovel_xi, constant ahead of it
     shovel_xi = 1.495                    # [m]
+    # ... OR the spline form: control points joined by PCHIP (SplineCoreProfile)
+    # form = "spline"
+    # stations_xi = [0.0, 0.3, 0.6, 0.9, 1.2, 1.65]          # [m] strictly increasing, on the ski
+    # thickness = [0.0012, 0.005, 0.0095, 0.009, 0.004, 0.0015]   # [m] one per station
 
     [camber]                             # optional (defaults shown; assumed values)
     camber_height = 0.003                # [m] at mid contact length (negative = rocker)
@@ -67,6 +71,8 @@ from skisim.specs.construction import (
 )
 from skisim.specs.ski import SpecError
 
+from .profiles import CORE_FORMS, SplineCoreProfile
+
 __all__ = ["construction_from_dict"]
 
 
@@ -94,6 +100,20 @@ def _layer(field: str, d: Mapping, materials: Mapping[str, Material] | None) -> 
     return Layer(material=mat, thickness=thickness, side_material=side,
                  side_width=d.get("side_width", 0.0), side_height=d.get("side_height"),
                  field=field)
+
+
+def _core(d: Mapping, planform: PlanForm, field: str) -> CoreProfile | SplineCoreProfile:
+    """The core profile of a core table: the plateau form (``form`` absent or "plateau") or
+    the spline form (``form = "spline"``, ``stations_xi``, ``thickness``)."""
+    d = dict(d)
+    form = d.pop("form", "plateau")
+    if form not in CORE_FORMS:
+        raise SpecError(f"{field}.form", form, "unknown core form; valid: " + ", ".join(CORE_FORMS))
+    if form == "plateau":
+        return CoreProfile(**d, field=field)
+    core = SplineCoreProfile(**d, field=field)
+    core.check_on_ski(planform.length)
+    return core
 
 
 def construction_from_dict(d: Mapping, *, materials: Mapping[str, Material] | None = None,
@@ -124,7 +144,7 @@ def construction_from_dict(d: Mapping, *, materials: Mapping[str, Material] | No
     """
     try:
         planform = PlanForm(**d["planform"], field=f"{prefix}.planform")
-        core = CoreProfile(**d["core"], field=f"{prefix}.core")
+        core = _core(d["core"], planform, f"{prefix}.core")
         camber = CamberProfile(**d.get("camber", {}), field=f"{prefix}.camber")
         layers = tuple(_layer(f"{prefix}.layers[{i}]", layer, materials)
                        for i, layer in enumerate(d["layers"]))

@@ -18,6 +18,7 @@ from .problem import (
     SearchSettings,
     Variable,
     layer_name,
+    split_index,
 )
 from .search import SearchResult, run_search
 
@@ -26,5 +27,5 @@ __all__ = [
     "VARIABLE_SECTIONS",
     "Constraints", "DesignProblem", "InfeasibleGoal", "Objective", "SearchResult",
     "SearchSettings", "Variable", "design_lines", "evaluate", "layer_name",
-    "prepare", "run_search",
+    "prepare", "run_search", "split_index",
 ]

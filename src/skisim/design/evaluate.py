@@ -30,8 +30,8 @@ from skisim.specs import SpecError, StaticLoad
 
 from .problem import BENCH_TARGET_KEYS, DesignProblem, Objective
 
-__all__ = ["FIDELITIES", "build_design_ski", "constraint_values", "design_lines", "evaluate",
-           "prepare"]
+__all__ = ["FIDELITIES", "build_design_ski", "constraint_values", "core_monotonicity",
+           "design_lines", "evaluate", "prepare"]
 
 FIDELITIES = ("search", "full")
 
@@ -199,15 +199,14 @@ def constraint_values(problem: DesignProblem, construction, ski, metrics: dict,
     """The constraints of the problem as values g >= 0 when met, relative to their limits
     (in the order of :meth:`Constraints.names`); ``solve_case``: the evaluation's
     :func:`_case_solver` (None: a new one)."""
-    from skisim.construction import ski_inertia
+    from skisim.construction import core_min_thickness, ski_inertia
 
     c = problem.constraints
     core = construction.core
     mass, _, inertia = ski_inertia(ski)
     metrics["mass_kg"] = float(mass)
     metrics["swing_weight_kg_m2"] = float(inertia[2, 2])
-    metrics["min_core_thickness_m"] = float(min(core.tail_thickness, core.plateau_thickness,
-                                                core.shovel_thickness))
+    metrics["min_core_thickness_m"] = float(core_min_thickness(core))
     metrics["sidecut_radius_m"] = float(construction.planform.circle()[2])
     out = []
     if c.mass_max is not None:
@@ -218,8 +217,7 @@ def constraint_values(problem: DesignProblem, construction, ski, metrics: dict,
         out.append((metrics["min_core_thickness_m"] - c.min_core_thickness)
                    / c.min_core_thickness)
     if c.core_monotone:
-        out.append((core.plateau_thickness - core.tail_thickness) / core.plateau_thickness)
-        out.append((core.plateau_thickness - core.shovel_thickness) / core.plateau_thickness)
+        out.extend(core_monotonicity(core))
     if c.sidecut_radius_min is not None:
         out.append((metrics["sidecut_radius_m"] - c.sidecut_radius_min) / c.sidecut_radius_min)
     if c.sidecut_radius_max is not None:
@@ -231,6 +229,32 @@ def constraint_values(problem: DesignProblem, construction, ski, metrics: dict,
         metrics["peak_pressure_Pa"] = float(peak)
         out.append((c.peak_pressure_max - peak) / c.peak_pressure_max)
     return np.array(out, dtype=float)
+
+
+def core_monotonicity(core) -> tuple[float, float]:
+    """The two ``core_monotone`` constraint values (>= 0 when met) [-].
+
+    Plateau form: (t_plateau - t_tail) / t_plateau and (t_plateau - t_shovel) / t_plateau.
+
+    Spline form (control points t_0 ... t_n, steps s_i = (t_i+1 - t_i) / max t): the control
+    points rise to the thickest and fall after it (so does the PCHIP curve through them) if and
+    only if no step that falls is followed by one that rises, i.e. every
+    c_i = max(s_i, -max_{j > i} s_j) >= 0 (a rise, or never a rise again; capped at 1). The
+    values are min c_i over the rear half of the steps and over the front half: continuous in
+    the thicknesses (no switch where the thickest point moves), a flat step is allowed where
+    the core only falls after it.
+    """
+    from skisim.construction import SplineCoreProfile
+
+    if not isinstance(core, SplineCoreProfile):
+        return ((core.plateau_thickness - core.tail_thickness) / core.plateau_thickness,
+                (core.plateau_thickness - core.shovel_thickness) / core.plateau_thickness)
+    t = np.asarray(core.thickness)
+    steps = np.diff(t) / np.max(t)
+    later_rise = np.append(np.maximum.accumulate(steps[::-1])[::-1][1:], -np.inf)
+    c = np.minimum(np.maximum(steps, -later_rise), 1.0)
+    half = (c.size + 1) // 2
+    return float(np.min(c[:half])), float(np.min(c[half:])) if c.size > half else 1.0
 
 
 def evaluate(problem: DesignProblem, x, fidelity: str = "search") -> dict:

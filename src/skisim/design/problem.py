@@ -14,6 +14,7 @@ import copy
 import hashlib
 import json
 import math
+import re
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -22,7 +23,7 @@ from skisim.specs import Snow, SpecError
 
 __all__ = ["BENCH_TARGET_KEYS", "CONSTRAINT_KEYS", "CONSTRAINT_METRICS", "OBJECTIVE_KINDS",
            "VARIABLE_SECTIONS", "Constraints", "DesignProblem", "InfeasibleGoal", "Objective",
-           "SearchSettings", "Variable"]
+           "SearchSettings", "Variable", "layer_name", "split_index"]
 
 #: Tables of the construction whose numeric keys may be variables (``layers`` by layer name).
 VARIABLE_SECTIONS = ("core", "planform", "camber", "layers")
@@ -73,7 +74,8 @@ class Variable:
         ``"core"``, ``"planform"``, ``"camber"`` or ``"layers"``.
     key : str
         The key in that table (for ``layers``: the layer name, i.e. its packaged ``material`` or
-        the ``name`` of a custom material; every layer of that name takes the value).
+        the ``name`` of a custom material; every layer of that name takes the value; for a
+        spline core ``thickness[i]``, the thickness at control point i).
     lower, upper : float
         Bounds. [m]
     start : float
@@ -111,7 +113,9 @@ class Constraints:
         Thinnest core anywhere along the ski. [m]
     core_monotone : bool
         The core rises from the tail to the plateau and falls from it to the shovel (the
-        plateau is the thickest part: a profile a press can make).
+        plateau is the thickest part: a profile a press can make). A spline core: its control
+        points rise to the thickest one and fall after it (PCHIP keeps the curve between them
+        monotone too).
     sidecut_radius_min, sidecut_radius_max : float or None
         Range of the sidecut radius (circle through the contact points and the waist). [m]
     peak_pressure_max : float or None
@@ -297,7 +301,12 @@ class DesignProblem:
                     if layer_name(layer) == var.key and layer["thickness"] != "core":
                         layer["thickness"] = value
             else:
-                out[var.section][var.key] = value
+                key, index = split_index(var.key)
+                if index is None:
+                    out[var.section][key] = value
+                else:
+                    out[var.section][key] = list(out[var.section][key])
+                    out[var.section][key][index] = value
         return out
 
     def fingerprint(self) -> str:
@@ -307,6 +316,14 @@ class DesignProblem:
         text = json.dumps({"version": __version__, "problem": _plain(asdict(self))},
                           sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+def split_index(key: str) -> tuple[str, int | None]:
+    """``"thickness[2]"`` -> ("thickness", 2); a plain key -> (key, None)."""
+    match = re.fullmatch(r"([A-Za-z_]\w*)\[(\d+)\]", key)
+    if match is None:
+        return key, None
+    return match.group(1), int(match.group(2))
 
 
 def layer_name(layer: dict) -> str:

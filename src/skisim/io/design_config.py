@@ -10,6 +10,9 @@
                                     #   construction form (planform, core, camber, layers)
     [variables.core]                # [lower, upper] per variable (lengths, unit strings allowed)
     plateau_thickness = ["8 mm", "12 mm"]
+                                    # a spline core (core.form = "spline"): one pair per
+                                    #   control point, thickness = [["1 mm", "3 mm"], ...],
+                                    #   or single points: "thickness[2]" = ["6 mm", "10 mm"]
     [variables.planform]            # the widths (tail_end_width ... tip_end_width) or
     waist_width = ["64 mm", "70 mm"]  #   sidecut_radius, whichever the base has
     [variables.layers]              # a layer by its material (or custom name): every layer
@@ -211,10 +214,14 @@ def _variables(raw: Mapping, base: dict) -> tuple:
                               + ", ".join(f"variables.{s}" for s in VARIABLE_SECTIONS))
         if not isinstance(table, Mapping):
             raise ConfigError(f"variables.{section}", table, "must be a table")
+        if section == "core" and base["core"].get("form") == "spline":
+            out.extend(_spline_core_variables(table, base["core"]))
+            continue
         for key, value in table.items():
             field = f"variables.{section}.{key}"
             if section == "core":
-                valid, start = tuple(base["core"]), base["core"].get(key)
+                valid = tuple(k for k in base["core"] if k != "form")
+                start = base["core"].get(key)
             elif section == "planform":
                 valid = tuple(k for k in PLANFORM_VARIABLES if k in base["planform"])
                 start = base["planform"].get(key)
@@ -238,6 +245,50 @@ def _variables(raw: Mapping, base: dict) -> tuple:
                                   f"search) lies outside the bounds [{lower:g}, {upper:g}] m")
             out.append(Variable(section, key, lower, upper, float(start)))
     return tuple(out)
+
+
+def _spline_core_variables(table: Mapping, core: dict) -> list:
+    """The variables of a spline core: ``thickness = [[lo, hi], ...]`` (one pair per control
+    point, all of them variables) or ``"thickness[i]" = [lo, hi]`` (the points named)."""
+    from skisim.design import Variable, split_index
+
+    n = len(core["thickness"])
+    pairs = []
+    for key, value in table.items():
+        field = f"variables.core.{key}"
+        name, index = split_index(key)
+        if name != "thickness" or (index is not None and index >= n):
+            reason = ("the control-point stations of a spline core are not design variables"
+                      if name == "stations_xi" else "the base construction's spline core has "
+                      f"no '{key}' ({n} control points)")
+            raise ConfigError(field, value, f"{reason}; valid: thickness (one [lower, upper] "
+                              f"per point) or thickness[0] ... thickness[{n - 1}]")
+        if index is None:
+            if (isinstance(value, str | bytes) or not isinstance(value, list | tuple)
+                    or len(value) != n or not all(isinstance(v, list | tuple) for v in value)):
+                raise ConfigError(field, value, f"must be {n} [lower, upper] pairs, one per "
+                                  'control point (e.g. [["1 mm", "3 mm"], ...]), or give '
+                                  'single points as "thickness[i]" = [lower, upper]')
+            pairs += [(i, f"{field}[{i}]", v) for i, v in enumerate(value)]
+        else:
+            pairs.append((index, field, value))
+    seen = set()
+    out = []
+    for index, field, value in pairs:
+        if index in seen:
+            raise ConfigError(field, value, f"control point {index} is a variable twice "
+                              "(thickness and thickness[i] overlap)")
+        seen.add(index)
+        lower, upper = _bounds(field, value)
+        start = core["thickness"][index]
+        if not lower <= start <= upper:
+            raise ConfigError(field, value, f"the base value {start:g} m (the start of the "
+                              f"search) lies outside the bounds [{lower:g}, {upper:g}] m")
+        if lower <= 0:
+            raise ConfigError(field, value, "the lower bound of a core thickness must be "
+                              "positive")
+        out.append(Variable("core", f"thickness[{index}]", lower, upper, float(start)))
+    return out
 
 
 def default_load_case() -> dict:
@@ -376,8 +427,12 @@ def _check_reachable(constraints, variables, base: dict) -> None:
     if constraints.min_core_thickness is None:
         return
     upper = {v.key: v.upper for v in variables if v.section == "core"}
-    thinnest = min(upper.get(k, base["core"][k])
-                   for k in ("tail_thickness", "plateau_thickness", "shovel_thickness"))
+    if base["core"].get("form") == "spline":
+        thinnest = min(upper.get(f"thickness[{i}]", t)
+                       for i, t in enumerate(base["core"]["thickness"]))
+    else:
+        thinnest = min(upper.get(k, base["core"][k])
+                       for k in ("tail_thickness", "plateau_thickness", "shovel_thickness"))
     if thinnest < constraints.min_core_thickness:
         raise InfeasibleGoal("constraints.min_core_thickness", constraints.min_core_thickness,
                              f"cannot be met: the core is at most {thinnest:g} m thick at its "

@@ -114,16 +114,53 @@ class PlanformSection(_ConstructionTable):
     sidecut_radius: Quantity("length", positive=True) = None
 
 
-class CoreSection(_ConstructionTable):
-    """``[ski.core]``: the core thickness profile (:class:`skisim.specs.CoreProfile`)."""
+#: The keys of each form of [ski.core].
+CORE_FORM_KEYS = {
+    "plateau": ("plateau_thickness", "plateau_start_xi", "plateau_end_xi", "tail_thickness",
+                "tail_xi", "shovel_thickness", "shovel_xi"),
+    "spline": ("stations_xi", "thickness"),
+}
 
-    plateau_thickness: Quantity("length", positive=True)
-    plateau_start_xi: Quantity("length")
-    plateau_end_xi: Quantity("length")
-    tail_thickness: Quantity("length", positive=True)
-    tail_xi: Quantity("length")
-    shovel_thickness: Quantity("length", positive=True)
-    shovel_xi: Quantity("length")
+
+class CoreSection(_ConstructionTable):
+    """``[ski.core]``: the core thickness profile, one of two forms.
+
+    ``form = "plateau"`` (the default, ``form`` may be omitted): :class:`skisim.specs.CoreProfile`
+    (plateau_thickness, plateau_start_xi, plateau_end_xi, tail_thickness, tail_xi,
+    shovel_thickness, shovel_xi). ``form = "spline"``:
+    :class:`skisim.construction.SplineCoreProfile` (``stations_xi``, ``thickness``: arrays of
+    lengths, one thickness per station, at least 3).
+    """
+
+    form: str | None = None
+    plateau_thickness: Quantity("length", positive=True) = None
+    plateau_start_xi: Quantity("length") = None
+    plateau_end_xi: Quantity("length") = None
+    tail_thickness: Quantity("length", positive=True) = None
+    tail_xi: Quantity("length") = None
+    shovel_thickness: Quantity("length", positive=True) = None
+    shovel_xi: Quantity("length") = None
+    stations_xi: QuantityArray("length") = None
+    thickness: QuantityArray("length", positive=True) = None
+
+    @model_validator(mode="after")
+    def _one_form(self):
+        form = "plateau" if self.form is None else self.form
+        if form not in CORE_FORM_KEYS:
+            raise FieldProblem("form", self.form, "unknown core form; valid: "
+                               + ", ".join(CORE_FORM_KEYS))
+        own = CORE_FORM_KEYS[form]
+        for other, keys in CORE_FORM_KEYS.items():
+            for key in keys:
+                if other != form and getattr(self, key) is not None:
+                    raise FieldProblem(key, getattr(self, key), f"unknown key for a {form} "
+                                       f"core (form = \"{form}\"); valid keys: form, "
+                                       + ", ".join(own))
+        for key in own:
+            if getattr(self, key) is None:
+                raise FieldProblem(key, None, f"is required (a {form} core needs "
+                                   + ", ".join(own) + ")")
+        return self
 
 
 class CamberSection(_ConstructionTable):
