@@ -15,7 +15,14 @@ Pure functions on numpy/scipy. The main entry points:
 Equations and data sources: docs/theory/construction.md.
 """
 
-from .build import DEFAULT_STATIONS, build_ski, section_tables, ski_summary, stations
+from .build import (
+    DEFAULT_STATIONS,
+    build_ski,
+    section_tables,
+    ski_from_tables,
+    ski_summary,
+    stations,
+)
 from .inertia import ski_inertia
 from .planform import (
     contact_length,
@@ -68,6 +75,7 @@ __all__ = [
     "sidecut_circle",
     "sidecut_radius",
     "sidecut_sagitta",
+    "ski_from_tables",
     "ski_inertia",
     "ski_preset",
     "ski_preset_construction",

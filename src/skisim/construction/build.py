@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
@@ -33,8 +35,15 @@ def stations(planform: PlanForm, n_stations: int = DEFAULT_STATIONS) -> np.ndarr
     ndarray
         Strictly increasing stations, 0 ... length; the spacing is uniform within each of the
         four segments tail end - tail contact - waist - shovel contact - tip end and as close
-        to uniform overall as the integer split allows. [m]
+        to uniform overall as the integer split allows (a new array; the split is computed
+        once per plan form and number). [m]
     """
+    return _stations(planform, int(n_stations)).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _stations(planform: PlanForm, n_stations: int) -> np.ndarray:
+    """:func:`stations`, cached (read-only: callers get a copy). [m]"""
     keys = [0.0, planform.tail_contact_xi, planform.waist_xi, planform.shovel_contact_xi,
             planform.length]
     keys = [k for i, k in enumerate(keys) if i == 0 or k > keys[i - 1]]
@@ -46,7 +55,9 @@ def stations(planform: PlanForm, n_stations: int = DEFAULT_STATIONS) -> np.ndarr
     counts[np.argsort(np.floor(share) - share)[:remainder]] += 1
     parts = [np.linspace(a, b, c + 1)[:-1] for a, b, c in zip(keys[:-1], keys[1:], counts,
                                                                 strict=True)]
-    return np.concatenate(parts + [np.array([keys[-1]])])
+    out = np.concatenate(parts + [np.array([keys[-1]])])
+    out.setflags(write=False)
+    return out
 
 
 def insert_factor_stations(construction: Construction, n_samples: int) -> np.ndarray:
@@ -184,9 +195,16 @@ def build_ski(construction: Construction, n_stations: int = DEFAULT_STATIONS,
         the core thickness [m], the slices' mass moments ``mass_moment_eta`` and
         ``mass_moment_zeta`` [kg m] (used by :func:`ski_inertia`) and the torsion method.
     """
-    p = construction.planform
-    xi = stations(p, n_stations)
+    xi = stations(construction.planform, n_stations)
     tab = section_tables(construction, xi, torsion=torsion, fd_cell_size=fd_cell_size)
+    return ski_from_tables(construction, xi, tab, torsion)
+
+
+def ski_from_tables(construction: Construction, xi, tab: dict, torsion: str) -> Ski:
+    """The :class:`~skisim.specs.Ski` of a construction from its :func:`section_tables` ``tab``
+    at stations ``xi`` [m] (what :func:`build_ski` returns; ``torsion`` names how ``tab["GJ"]``
+    was computed, kept in ``extras``)."""
+    p = construction.planform
 
     def frozen(a):
         a = np.asarray(a, dtype=float).copy()

@@ -74,12 +74,14 @@ def _insert_factor(problem: DesignProblem, xi) -> np.ndarray:
 
 def build_design_ski(problem: DesignProblem, construction, fidelity: str = "search"):
     """The :class:`~skisim.specs.Ski` of a design's construction at ``fidelity``."""
-    from skisim.construction import build_ski
+    from skisim.construction import build_ski, section_tables, ski_from_tables, stations
 
     if fidelity == "full":
         return build_ski(construction)
-    ski = build_ski(construction, n_stations=problem.search.search_stations, torsion="series")
-    return dataclasses.replace(ski, GJ=np.asarray(ski.GJ) * _insert_factor(problem, ski.xi))
+    xi = stations(construction.planform, problem.search.search_stations)
+    tab = section_tables(construction, xi, torsion="series")
+    tab["GJ"] = tab["GJ"] * _insert_factor(problem, xi)
+    return ski_from_tables(construction, xi, tab, "series")
 
 
 def _section_stiffness(problem: DesignProblem, construction, xi, fidelity: str):
@@ -131,7 +133,10 @@ def edge_line_load(ski, solution, n_stations: int):
     return xi, np.interp(xi, grid.xi, q)
 
 
-def _edge_load_residuals(ski, solve_case, objective: Objective, metrics: dict):
+def _edge_load_residuals(ski, solve_case, objective: Objective, metrics: dict,
+                         fidelity: str = "full"):
+    """Residuals of an ``edge_load`` objective; the peak pressure and carved radius of each
+    edge angle go into ``metrics`` at the full fidelity only (the search does not use them)."""
     out = []
     for j, angle in enumerate(objective.edge_angles):
         solution = solve_case(objective, angle)
@@ -142,10 +147,11 @@ def _edge_load_residuals(ski, solve_case, objective: Objective, metrics: dict):
             target = np.full_like(q, np.mean(q))
         scale = float(np.mean(np.abs(target)))
         out.append((q - target) / scale / math.sqrt(q.size * len(objective.edge_angles)))
-        summary = solution.summary()
         metrics[f"{objective.name}.line_load_cv[{j}]"] = float(np.std(q) / np.mean(q))
-        metrics[f"{objective.name}.peak_pressure_Pa[{j}]"] = summary["peak_pressure_Pa"]
-        metrics[f"{objective.name}.carved_radius_m[{j}]"] = summary["carved_radius_m"]
+        if fidelity == "full":
+            summary = solution.summary()
+            metrics[f"{objective.name}.peak_pressure_Pa[{j}]"] = summary["peak_pressure_Pa"]
+            metrics[f"{objective.name}.carved_radius_m[{j}]"] = summary["carved_radius_m"]
     return np.concatenate(out)
 
 
@@ -294,7 +300,7 @@ def evaluate(problem: DesignProblem, x, fidelity: str = "search") -> dict:
         parts = []
         for objective in problem.objectives:
             if objective.kind == "edge_load":
-                r = _edge_load_residuals(ski, solve_case, objective, metrics)
+                r = _edge_load_residuals(ski, solve_case, objective, metrics, fidelity)
             elif objective.kind == "carving_curve":
                 r = _carving_residuals(solve_case, objective, metrics)
             elif objective.kind == "bench":

@@ -10,7 +10,6 @@ construction that the rest of skisim accepts as it is.
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import json
 import math
@@ -287,12 +286,17 @@ class DesignProblem:
 
     def construction_dict(self, x) -> dict:
         """The base construction with the design vector ``x`` [m] written in (a new dict,
-        without the base's private ``_`` keys)."""
+        without the base's private ``_`` keys; its tables and layers are new dicts, values
+        below them are shared with the base: replace them, do not change them in place)."""
         x = np.asarray(x, dtype=float)
         if x.shape != (len(self.variables),):
             raise ValueError(f"design vector of shape {x.shape}, expected "
                              f"({len(self.variables)},)")
-        out = copy.deepcopy({k: v for k, v in self.base.items() if not k.startswith("_")})
+        # a copy of every table and layer that a variable may write into (deep enough: values
+        # are replaced, never changed in place)
+        out = {k: dict(v) if isinstance(v, dict) else v for k, v in self.base.items()
+               if not k.startswith("_")}
+        out["layers"] = [dict(layer) for layer in out["layers"]]
         out.setdefault("camber", {})
         for var, value in zip(self.variables, x, strict=True):
             value = float(value)
