@@ -142,3 +142,16 @@ def test_known_spline_core_is_recovered_from_its_ei_gj_table():
     assert final["metrics"]["table.EI_max_rel_error"] < 0.01
     assert final["metrics"]["table.GJ_max_rel_error"] < 0.01
     assert final["objective"] < 1e-3 * result.initial["objective"]
+
+
+def test_the_spline_example_goal_loads_with_its_five_inner_points():
+    from pathlib import Path
+
+    from skisim.io.design_config import load_goal
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "design_spline_core.toml"
+    problem = load_goal(path)
+    assert problem.base["core"]["form"] == "spline"
+    assert len(problem.base["core"]["stations_xi"]) == 7
+    assert [v.label for v in problem.variables] == [f"core.thickness[{i}]" for i in range(1, 6)]
+    assert problem.constraints.core_monotone

@@ -108,6 +108,19 @@ def insert_factor(construction: Construction, xi, cell_size: float = 4.0e-4) -> 
     return out
 
 
+@functools.lru_cache(maxsize=8)
+def _insert_factor_samples(construction: Construction, n_samples: int,
+                           cell_size: float) -> tuple[np.ndarray, np.ndarray]:
+    """The stations and values of :func:`insert_factor` that :func:`section_tables` interpolates
+    (cached per construction: the default build and the sections at a table's stations of one
+    design share them; about a second each). Read-only arrays."""
+    xs = insert_factor_stations(construction, n_samples)
+    samples = insert_factor(construction, xs, cell_size)
+    xs.setflags(write=False)
+    samples.setflags(write=False)
+    return xs, samples
+
+
 def section_tables(construction: Construction, xi, torsion: str = "series+fd",
                    fd_cell_size: float | None = None, fd_samples: int = 21,
                    series_terms: int | None = None) -> dict[str, np.ndarray]:
@@ -162,8 +175,8 @@ def section_tables(construction: Construction, xi, torsion: str = "series+fd",
                               for i in range(xi.size)])
     elif torsion == "series+fd" and has_inserts:
         h = 4.0e-4 if fd_cell_size is None else fd_cell_size
-        xs = insert_factor_stations(construction, fd_samples)
-        factor = PchipInterpolator(xs, insert_factor(construction, xs, h))(xi)
+        xs, samples = _insert_factor_samples(construction, int(fd_samples), float(h))
+        factor = PchipInterpolator(xs, samples)(xi)
         out["GJ"] = out["GJ_series"] * factor
     else:
         out["GJ"] = out["GJ_series"].copy()

@@ -8,7 +8,8 @@ Two fidelities share every formula:
   does per design); EI/GJ targets from the section at the target stations.
 - ``"full"`` (the reported designs): the default :func:`skisim.construction.build_ski`
   (241 stations, series + 2-D Prandtl insert factor of this design), i.e. the ski that
-  ``skisim pressure/bench/carve`` build from the written construction.
+  ``skisim pressure/bench/carve`` build from the written construction. Its metrics add the
+  peak pressure and carved radius of each ``edge_load`` angle, which the search does not use.
 
 Every static solve must be certified (:func:`skisim.statics.solve` raises ``SolverError``
 otherwise): a design whose solve fails, or whose construction the specs reject, is a *failed
