@@ -6,17 +6,16 @@ three examples (time to a converged design).
     python benchmarks/bench_design.py [--workers 2] [--evaluations 40] [--no-command]
                                       [--reference]
 
-``--reference`` also times the evaluations with the layered-rectangle GJ series solved the old
-way (the dense 2k x 2k ``numpy.linalg.solve`` per station and term, ``solver="dense"``), the
-baseline of the tridiagonal solve, in the same run. Prints figures only; nothing is asserted.
-The machine may be shared: run it a few times.
+``--reference`` also times the evaluations with the search's layered-rectangle GJ series solved
+the old way (the dense 2k x 2k ``numpy.linalg.solve`` per station and term, ``solver="dense"``,
+still the default build's), the baseline of the tridiagonal solve, in the same run. Prints
+figures only; nothing is asserted. The machine may be shared: run it a few times.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
-import functools
 import json
 import statistics
 import subprocess
@@ -40,25 +39,26 @@ def _designs(problem, n: int):
 
 @contextlib.contextmanager
 def _gj_solver(solver: str):
-    """Every layered-rectangle GJ series of this process (and of processes forked inside)
-    solved by ``solver``."""
-    from skisim.construction import build, torsion
+    """The search fidelity's GJ series solved by ``solver`` in this process (and in processes
+    forked inside)."""
+    from skisim.design import evaluate
 
-    original = build.layered_rectangle_gj
-    build.layered_rectangle_gj = functools.partial(torsion.layered_rectangle_gj, solver=solver)
+    original = evaluate.SEARCH_SERIES_SOLVER
+    evaluate.SEARCH_SERIES_SOLVER = solver
     try:
         yield
     finally:
-        build.layered_rectangle_gj = original
+        evaluate.SEARCH_SERIES_SOLVER = original
 
 
 def _split(problem, xs) -> dict:
     """Median milliseconds of one search evaluation and of its parts over the designs ``xs``."""
-    from skisim.construction import build, central_column_levels, section_grid
+    from skisim.construction import central_column_levels, layered_rectangle_gj, section_grid
     from skisim.construction import stations as ski_stations
     from skisim.construction.planform import width
     from skisim.construction.profiles import core_thickness
     from skisim.design import evaluate
+    from skisim.design import evaluate as evaluate_module
     from skisim.design.evaluate import _construction, _solve, build_design_ski
 
     parts = {"evaluation": [], "construction": [], "ski build": [], "of it GJ series": [],
@@ -84,7 +84,8 @@ def _split(problem, xs) -> dict:
         w = width(construction.planform, xi)
         t, g = central_column_levels(section_grid(construction, w,
                                                   core_thickness(construction.core, xi)))
-        timed("of it GJ series", lambda w=w, t=t, g=g: build.layered_rectangle_gj(w, t, g))
+        timed("of it GJ series", lambda w=w, t=t, g=g: layered_rectangle_gj(
+            w, t, g, solver=evaluate_module.SEARCH_SERIES_SOLVER))
         timed("statics solves", lambda ski=ski: [_solve(ski, o, a) for o, a in cases])
     out = {k: 1e3 * statistics.median(v) for k, v in parts.items()}
     out["objective and constraints"] = (out["evaluation"] - out["construction"]

@@ -1,9 +1,10 @@
 """The layered-rectangle GJ series: the tridiagonal interface solve against the dense reference.
 
-``layered_rectangle_gj(..., solver="dense")`` is the original 2k x 2k solve of the layer
-coefficients (numpy.linalg.solve per station and term), kept as the reference; the default
-tridiagonal sweep must give the same GJ to round-off (relative 1e-12 on ski layups) and be at
-least as accurate against an extended-precision evaluation on any layup.
+``layered_rectangle_gj(..., solver="dense")`` (the default) is the original 2k x 2k solve of the
+layer coefficients (numpy.linalg.solve per station and term), kept as the reference; the
+tridiagonal sweep (``solver="tridiagonal"``, the design search's) must give the same GJ to
+round-off (relative 1e-12 on ski layups) and be at least as accurate against an
+extended-precision evaluation on any layup.
 """
 
 import numpy as np
@@ -21,6 +22,7 @@ from skisim.construction.planform import width
 from skisim.construction.profiles import core_thickness
 from skisim.construction.torsion import (
     _boundary_layer_sum,
+    _boundary_layer_sum_loop,
     _layer_integrals_dense,
     _layer_integrals_tridiagonal,
     _thinnest_run,
@@ -44,7 +46,7 @@ def preset_levels(name: str, n_stations: int = 241):
 def test_tridiagonal_matches_the_dense_solve_on_every_preset(name, n_terms):
     w, t, g = preset_levels(name)
     assert np.any(t == 0.0)                       # zero-height levels (an insert top) occur
-    fast = layered_rectangle_gj(w, t, g, n_terms=n_terms)
+    fast = layered_rectangle_gj(w, t, g, n_terms=n_terms, solver="tridiagonal")
     dense = layered_rectangle_gj(w, t, g, n_terms=n_terms, solver="dense")
     np.testing.assert_allclose(fast, dense, rtol=ROUND_OFF, atol=0.0)
 
@@ -67,7 +69,7 @@ def test_tridiagonal_matches_the_dense_solve_on_varied_preset_layups(seed):
     w, t, g = preset_levels(SKI_PRESETS[seed % len(SKI_PRESETS)], n_stations=61)
     t = t * rng.uniform(0.5, 2.0, t.shape[1])
     w = w * rng.uniform(0.8, 1.2)
-    fast = layered_rectangle_gj(w, t, g)
+    fast = layered_rectangle_gj(w, t, g, solver="tridiagonal")
     dense = layered_rectangle_gj(w, t, g, solver="dense")
     np.testing.assert_allclose(fast, dense, rtol=ROUND_OFF, atol=0.0)
 
@@ -128,14 +130,6 @@ def _thinnest_run_loop(thickness, G):
                 current = t_row[k]
         runs.append(current)
         out[i] = min(r for r in runs if r > 0)
-    return out
-
-
-def _boundary_layer_sum_loop(thickness, G):
-    out = np.empty(thickness.shape[0])
-    for i, (t_row, g_row) in enumerate(zip(thickness, G, strict=True)):
-        g_nz = g_row[t_row > 0]
-        out[i] = g_nz[0] + g_nz[-1] + np.sum(np.diff(g_nz) ** 2 / (g_nz[1:] + g_nz[:-1]))
     return out
 
 

@@ -123,7 +123,8 @@ def _insert_factor_samples(construction: Construction, n_samples: int,
 
 def section_tables(construction: Construction, xi, torsion: str = "series+fd",
                    fd_cell_size: float | None = None, fd_samples: int = 21,
-                   series_terms: int | None = None) -> dict[str, np.ndarray]:
+                   series_terms: int | None = None,
+                   series_solver: str = "dense") -> dict[str, np.ndarray]:
     """All section properties of a construction at stations ``xi``.
 
     Parameters
@@ -149,6 +150,9 @@ def section_tables(construction: Construction, xi, torsion: str = "series+fd",
     series_terms : int or None
         Number of sine terms of the series (None: automatic, see
         :func:`~skisim.construction.torsion.layered_rectangle_gj`).
+    series_solver : {"dense", "tridiagonal"}
+        How the series' layer problems are solved (the same GJ to round-off; "tridiagonal" is
+        6-15 times faster, see :func:`~skisim.construction.torsion.layered_rectangle_gj`).
 
     Returns
     -------
@@ -167,7 +171,8 @@ def section_tables(construction: Construction, xi, torsion: str = "series+fd",
            "camber": camber_height(construction.camber, construction.planform, xi)}
     out.update(section_properties(grid))
     t_levels, g_levels = central_column_levels(grid)
-    out["GJ_series"] = layered_rectangle_gj(w, t_levels, g_levels, n_terms=series_terms)
+    out["GJ_series"] = layered_rectangle_gj(w, t_levels, g_levels, n_terms=series_terms,
+                                            solver=series_solver)
     has_inserts = any(layer.side_material is not None for layer in construction.layers)
     if torsion == "fd":
         h = 1.0e-4 if fd_cell_size is None else fd_cell_size

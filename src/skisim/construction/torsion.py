@@ -13,8 +13,9 @@ Two solutions are implemented:
 
 * :func:`layered_rectangle_gj` - the series of a rectangle of full-width horizontal layers:
   a sine series across the width, exact (exponentials) in each layer across the thickness,
-  plus the exact asymptotic tail of the series; each term's layer problem is a tridiagonal
-  system in the interface values, solved for all stations and terms in one sweep.
+  plus the exact asymptotic tail of the series; each term's layer problem is a banded system
+  (dense solve, the default) or, equivalently and faster, a tridiagonal system in the
+  interface values solved for all stations and terms in one sweep.
 * :func:`prandtl_fd_gj` - a cell-centred finite-volume solve of the same equation on a
   rectangular grid aligned with the material boundaries (edges, sidewalls), with
   scipy.sparse.
@@ -103,7 +104,7 @@ def _odd_power_tail(power: float, n_terms: int) -> float:
 
 
 def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
-                         tail_correction: bool = True, solver: str = "tridiagonal") -> np.ndarray:
+                         tail_correction: bool = True, solver: str = "dense") -> np.ndarray:
     """Torsional stiffness of a rectangle of full-width horizontal layers (series solution).
 
     Parameters
@@ -121,13 +122,15 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
     tail_correction : bool
         Add the asymptotic sum of the omitted terms (see Notes) at the stations where it is
         valid (alpha_N t_min >= 2).
-    solver : {"tridiagonal", "dense"}
-        How each term's layer problem is solved: ``"tridiagonal"`` (default) for the values
-        of phi_m at the interfaces, a symmetric, strictly diagonally dominant tridiagonal
-        system solved by one elimination sweep over the layers for all stations and terms at
-        once; ``"dense"`` the original 2k x 2k system of the layer coefficients by
-        ``numpy.linalg.solve`` (kept as the reference; the same GJ to round-off, about 20
-        times slower).
+    solver : {"dense", "tridiagonal"}
+        How each term's layer problem is solved: ``"dense"`` (default) the 2k x 2k system of
+        the layer coefficients by ``numpy.linalg.solve``, batched over stations and terms (the
+        reference; every stored result - presets, shipped synthetic data - was computed so);
+        ``"tridiagonal"`` for the values of phi_m at the interfaces, a symmetric, strictly
+        diagonally dominant tridiagonal system solved by one elimination sweep over the layers
+        for all stations and terms at once: the same GJ to round-off (2e-13 relative on the
+        presets, closer to an extended-precision evaluation), 6-15 times faster (the design
+        search uses it).
 
     Returns
     -------
@@ -201,7 +204,8 @@ def layered_rectangle_gj(width, thickness, G, n_terms: int | None = None,
         out[sl] = g_ref[sl, 0] * np.sum(terms, axis=1)
     if tail_correction:
         s1 = np.sum(g_abs * t, axis=1)
-        s2 = _boundary_layer_sum(t, g_abs)
+        s2 = (_boundary_layer_sum(t, g_abs) if solver == "tridiagonal"
+              else _boundary_layer_sum_loop(t, g_abs))   # the reference's summation order
         valid = (2 * n_terms - 1) * np.pi * t_min / b >= 2.0
         out += valid * (32.0 * b**3 * s1 / np.pi**4 * _odd_power_tail(4.0, n_terms)
                 - 32.0 * b**4 * s2 / np.pi**5 * _odd_power_tail(5.0, n_terms))
@@ -316,9 +320,20 @@ def _thinnest_run(thickness: np.ndarray, G: np.ndarray) -> np.ndarray:
     return np.min(np.where(runs > 0, runs, np.inf), axis=1)
 
 
+def _boundary_layer_sum_loop(thickness: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """:func:`_boundary_layer_sum` station by station (the dense solve's, bit for bit as
+    before the vectorised form). [Pa]"""
+    out = np.empty(thickness.shape[0])
+    for i, (t_row, g_row) in enumerate(zip(thickness, G, strict=True)):
+        g_nz = g_row[t_row > 0]
+        out[i] = g_nz[0] + g_nz[-1] + np.sum(np.diff(g_nz) ** 2 / (g_nz[1:] + g_nz[:-1]))
+    return out
+
+
 def _boundary_layer_sum(thickness: np.ndarray, G: np.ndarray) -> np.ndarray:
     """S2 = G_bottom + G_top + sum over interfaces (dG)^2 / (G_k + G_k+1), zero-thickness
-    levels skipped. [Pa]"""
+    levels skipped, all stations at once (the same to round-off as the station loop
+    :func:`_boundary_layer_sum_loop`; the summation order differs beyond 8 interfaces). [Pa]"""
     order = np.argsort(thickness <= 0, axis=1, kind="stable")   # levels with thickness first
     g = np.take_along_axis(G, order, axis=1)
     real = np.take_along_axis(thickness, order, axis=1) > 0

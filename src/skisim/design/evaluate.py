@@ -36,6 +36,12 @@ __all__ = ["FIDELITIES", "build_design_ski", "constraint_values", "core_monotoni
 
 FIDELITIES = ("search", "full")
 
+#: How the search fidelity solves the GJ series (:func:`skisim.construction.section_tables`'s
+#: ``series_solver``): the tridiagonal sweep, the same GJ as the default build's dense solve to
+#: 2e-13 and 6-15 times faster. The full fidelity keeps the default (the ski every other command
+#: builds from the written design, bit for bit).
+SEARCH_SERIES_SOLVER = "tridiagonal"
+
 
 def prepare(problem: DesignProblem) -> DesignProblem:
     """The problem with the base design's GJ insert factor (full build / series build at the
@@ -80,7 +86,7 @@ def build_design_ski(problem: DesignProblem, construction, fidelity: str = "sear
     if fidelity == "full":
         return build_ski(construction)
     xi = stations(construction.planform, problem.search.search_stations)
-    tab = section_tables(construction, xi, torsion="series")
+    tab = section_tables(construction, xi, torsion="series", series_solver=SEARCH_SERIES_SOLVER)
     tab["GJ"] = tab["GJ"] * _insert_factor(problem, xi)
     return ski_from_tables(construction, xi, tab, "series")
 
@@ -92,7 +98,7 @@ def _section_stiffness(problem: DesignProblem, construction, xi, fidelity: str):
     if fidelity == "full":
         tab = section_tables(construction, xi)
         return tab["EI"], tab["GJ"]
-    tab = section_tables(construction, xi, torsion="series")
+    tab = section_tables(construction, xi, torsion="series", series_solver=SEARCH_SERIES_SOLVER)
     return tab["EI"], tab["GJ"] * _insert_factor(problem, xi)
 
 
