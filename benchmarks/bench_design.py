@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib
 import json
 import statistics
 import subprocess
@@ -41,14 +42,13 @@ def _designs(problem, n: int):
 def _gj_solver(solver: str):
     """The search fidelity's GJ series solved by ``solver`` in this process (and in processes
     forked inside)."""
-    from skisim.design import evaluate
-
-    original = evaluate.SEARCH_SERIES_SOLVER
-    evaluate.SEARCH_SERIES_SOLVER = solver
+    module = importlib.import_module("skisim.design.evaluate")
+    original = module.SEARCH_SERIES_SOLVER
+    module.SEARCH_SERIES_SOLVER = solver
     try:
         yield
     finally:
-        evaluate.SEARCH_SERIES_SOLVER = original
+        module.SEARCH_SERIES_SOLVER = original
 
 
 def _split(problem, xs) -> dict:
@@ -58,8 +58,9 @@ def _split(problem, xs) -> dict:
     from skisim.construction.planform import width
     from skisim.construction.profiles import core_thickness
     from skisim.design import evaluate
-    from skisim.design import evaluate as evaluate_module
     from skisim.design.evaluate import _construction, _solve, build_design_ski
+
+    evaluate_module = importlib.import_module("skisim.design.evaluate")
 
     parts = {"evaluation": [], "construction": [], "ski build": [], "of it GJ series": [],
              "statics solves": []}
