@@ -6,6 +6,8 @@ Pure functions on numpy/scipy. The main entry points:
   section onto a :class:`~skisim.specs.construction.Construction` (named materials from the
   mapping passed in, e.g. :func:`packaged_materials`);
 - :func:`ski_preset`, :func:`ski_preset_construction` - the packaged presets (cached);
+- :class:`SplineCoreProfile` - the spline form of the core thickness profile (PCHIP through
+  control points; ``core.form = "spline"`` in the config);
 - :func:`build_ski` - Construction -> :class:`~skisim.specs.Ski` tables;
 - :func:`ski_summary` - plain-number summary of any Ski;
 - :func:`ski_inertia` - mass, centre of gravity and inertia tensor of any Ski.
@@ -13,7 +15,14 @@ Pure functions on numpy/scipy. The main entry points:
 Equations and data sources: docs/theory/construction.md.
 """
 
-from .build import DEFAULT_STATIONS, build_ski, section_tables, ski_summary, stations
+from .build import (
+    DEFAULT_STATIONS,
+    build_ski,
+    section_tables,
+    ski_from_tables,
+    ski_summary,
+    stations,
+)
 from .inertia import ski_inertia
 from .planform import (
     contact_length,
@@ -25,7 +34,14 @@ from .planform import (
     width,
 )
 from .presets import packaged_materials, ski_preset, ski_preset_construction
-from .profiles import camber_height, core_thickness
+from .profiles import (
+    CORE_FORMS,
+    SplineCoreProfile,
+    camber_height,
+    core_key_stations,
+    core_min_thickness,
+    core_thickness,
+)
 from .schema import construction_from_dict
 from .section import SectionGrid, central_column_levels, section_grid, section_properties
 from .torsion import (
@@ -36,13 +52,17 @@ from .torsion import (
 )
 
 __all__ = [
+    "CORE_FORMS",
     "DEFAULT_STATIONS",
     "SectionGrid",
+    "SplineCoreProfile",
     "build_ski",
     "camber_height",
     "central_column_levels",
     "construction_from_dict",
     "contact_length",
+    "core_key_stations",
+    "core_min_thickness",
     "core_thickness",
     "half_width",
     "layered_rectangle_gj",
@@ -55,6 +75,7 @@ __all__ = [
     "sidecut_circle",
     "sidecut_radius",
     "sidecut_sagitta",
+    "ski_from_tables",
     "ski_inertia",
     "ski_preset",
     "ski_preset_construction",

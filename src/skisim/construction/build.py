@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
@@ -10,7 +12,7 @@ from skisim.specs.ski import Ski
 
 from .inertia import ski_inertia
 from .planform import width as planform_width
-from .profiles import camber_height, core_thickness
+from .profiles import camber_height, core_key_stations, core_thickness
 from .section import central_column_levels, section_grid, section_properties
 from .torsion import layered_rectangle_gj, prandtl_fd_gj
 
@@ -33,8 +35,15 @@ def stations(planform: PlanForm, n_stations: int = DEFAULT_STATIONS) -> np.ndarr
     ndarray
         Strictly increasing stations, 0 ... length; the spacing is uniform within each of the
         four segments tail end - tail contact - waist - shovel contact - tip end and as close
-        to uniform overall as the integer split allows. [m]
+        to uniform overall as the integer split allows (a new array; the split is computed
+        once per plan form and number). [m]
     """
+    return _stations(planform, int(n_stations)).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _stations(planform: PlanForm, n_stations: int) -> np.ndarray:
+    """:func:`stations`, cached (read-only: callers get a copy). [m]"""
     keys = [0.0, planform.tail_contact_xi, planform.waist_xi, planform.shovel_contact_xi,
             planform.length]
     keys = [k for i, k in enumerate(keys) if i == 0 or k > keys[i - 1]]
@@ -46,16 +55,18 @@ def stations(planform: PlanForm, n_stations: int = DEFAULT_STATIONS) -> np.ndarr
     counts[np.argsort(np.floor(share) - share)[:remainder]] += 1
     parts = [np.linspace(a, b, c + 1)[:-1] for a, b, c in zip(keys[:-1], keys[1:], counts,
                                                                 strict=True)]
-    return np.concatenate(parts + [np.array([keys[-1]])])
+    out = np.concatenate(parts + [np.array([keys[-1]])])
+    out.setflags(write=False)
+    return out
 
 
 def insert_factor_stations(construction: Construction, n_samples: int) -> np.ndarray:
     """Stations where the FD insert factor is sampled: the key points of plan form and core
     profile, three more in each end zone, plus uniform fill, ``n_samples`` in all (at least
     the key points). [m]"""
-    p, c = construction.planform, construction.core
-    keys = {0.0, p.tail_contact_xi, p.waist_xi, p.shovel_contact_xi, p.length, c.tail_xi,
-            c.plateau_start_xi, c.plateau_end_xi, c.shovel_xi}
+    p = construction.planform
+    keys = {0.0, p.tail_contact_xi, p.waist_xi, p.shovel_contact_xi, p.length,
+            *core_key_stations(construction.core)}
     # the width changes fastest towards the ends (elliptic taper): sample those zones densely
     for frac in (0.5, 0.75, 0.9):
         keys.add(p.tail_contact_xi * (1.0 - frac))
@@ -97,9 +108,23 @@ def insert_factor(construction: Construction, xi, cell_size: float = 4.0e-4) -> 
     return out
 
 
+@functools.lru_cache(maxsize=8)
+def _insert_factor_samples(construction: Construction, n_samples: int,
+                           cell_size: float) -> tuple[np.ndarray, np.ndarray]:
+    """The stations and values of :func:`insert_factor` that :func:`section_tables` interpolates
+    (cached per construction: the default build and the sections at a table's stations of one
+    design share them; about a second each). Read-only arrays."""
+    xs = insert_factor_stations(construction, n_samples)
+    samples = insert_factor(construction, xs, cell_size)
+    xs.setflags(write=False)
+    samples.setflags(write=False)
+    return xs, samples
+
+
 def section_tables(construction: Construction, xi, torsion: str = "series+fd",
                    fd_cell_size: float | None = None, fd_samples: int = 21,
-                   series_terms: int | None = None) -> dict[str, np.ndarray]:
+                   series_terms: int | None = None,
+                   series_solver: str = "dense") -> dict[str, np.ndarray]:
     """All section properties of a construction at stations ``xi``.
 
     Parameters
@@ -125,6 +150,9 @@ def section_tables(construction: Construction, xi, torsion: str = "series+fd",
     series_terms : int or None
         Number of sine terms of the series (None: automatic, see
         :func:`~skisim.construction.torsion.layered_rectangle_gj`).
+    series_solver : {"dense", "tridiagonal"}
+        How the series' layer problems are solved (the same GJ to round-off; "tridiagonal" is
+        6-15 times faster, see :func:`~skisim.construction.torsion.layered_rectangle_gj`).
 
     Returns
     -------
@@ -143,7 +171,8 @@ def section_tables(construction: Construction, xi, torsion: str = "series+fd",
            "camber": camber_height(construction.camber, construction.planform, xi)}
     out.update(section_properties(grid))
     t_levels, g_levels = central_column_levels(grid)
-    out["GJ_series"] = layered_rectangle_gj(w, t_levels, g_levels, n_terms=series_terms)
+    out["GJ_series"] = layered_rectangle_gj(w, t_levels, g_levels, n_terms=series_terms,
+                                            solver=series_solver)
     has_inserts = any(layer.side_material is not None for layer in construction.layers)
     if torsion == "fd":
         h = 1.0e-4 if fd_cell_size is None else fd_cell_size
@@ -151,8 +180,8 @@ def section_tables(construction: Construction, xi, torsion: str = "series+fd",
                               for i in range(xi.size)])
     elif torsion == "series+fd" and has_inserts:
         h = 4.0e-4 if fd_cell_size is None else fd_cell_size
-        xs = insert_factor_stations(construction, fd_samples)
-        factor = PchipInterpolator(xs, insert_factor(construction, xs, h))(xi)
+        xs, samples = _insert_factor_samples(construction, int(fd_samples), float(h))
+        factor = PchipInterpolator(xs, samples)(xi)
         out["GJ"] = out["GJ_series"] * factor
     else:
         out["GJ"] = out["GJ_series"].copy()
@@ -184,9 +213,16 @@ def build_ski(construction: Construction, n_stations: int = DEFAULT_STATIONS,
         the core thickness [m], the slices' mass moments ``mass_moment_eta`` and
         ``mass_moment_zeta`` [kg m] (used by :func:`ski_inertia`) and the torsion method.
     """
-    p = construction.planform
-    xi = stations(p, n_stations)
+    xi = stations(construction.planform, n_stations)
     tab = section_tables(construction, xi, torsion=torsion, fd_cell_size=fd_cell_size)
+    return ski_from_tables(construction, xi, tab, torsion)
+
+
+def ski_from_tables(construction: Construction, xi, tab: dict, torsion: str) -> Ski:
+    """The :class:`~skisim.specs.Ski` of a construction from its :func:`section_tables` ``tab``
+    at stations ``xi`` [m] (what :func:`build_ski` returns; ``torsion`` names how ``tab["GJ"]``
+    was computed, kept in ``extras``)."""
+    p = construction.planform
 
     def frozen(a):
         a = np.asarray(a, dtype=float).copy()

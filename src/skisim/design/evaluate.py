@@ -8,7 +8,8 @@ Two fidelities share every formula:
   does per design); EI/GJ targets from the section at the target stations.
 - ``"full"`` (the reported designs): the default :func:`skisim.construction.build_ski`
   (241 stations, series + 2-D Prandtl insert factor of this design), i.e. the ski that
-  ``skisim pressure/bench/carve`` build from the written construction.
+  ``skisim pressure/bench/carve`` build from the written construction. Its metrics add the
+  peak pressure and carved radius of each ``edge_load`` angle, which the search does not use.
 
 Every static solve must be certified (:func:`skisim.statics.solve` raises ``SolverError``
 otherwise): a design whose solve fails, or whose construction the specs reject, is a *failed
@@ -30,10 +31,16 @@ from skisim.specs import SpecError, StaticLoad
 
 from .problem import BENCH_TARGET_KEYS, DesignProblem, Objective
 
-__all__ = ["FIDELITIES", "build_design_ski", "constraint_values", "design_lines", "evaluate",
-           "prepare"]
+__all__ = ["FIDELITIES", "build_design_ski", "constraint_values", "core_monotonicity",
+           "design_lines", "evaluate", "prepare"]
 
 FIDELITIES = ("search", "full")
+
+#: How the search fidelity solves the GJ series (:func:`skisim.construction.section_tables`'s
+#: ``series_solver``): the tridiagonal sweep, the same GJ as the default build's dense solve to
+#: 2e-13 and 6-15 times faster. The full fidelity keeps the default (the ski every other command
+#: builds from the written design, bit for bit).
+SEARCH_SERIES_SOLVER = "tridiagonal"
 
 
 def prepare(problem: DesignProblem) -> DesignProblem:
@@ -74,12 +81,14 @@ def _insert_factor(problem: DesignProblem, xi) -> np.ndarray:
 
 def build_design_ski(problem: DesignProblem, construction, fidelity: str = "search"):
     """The :class:`~skisim.specs.Ski` of a design's construction at ``fidelity``."""
-    from skisim.construction import build_ski
+    from skisim.construction import build_ski, section_tables, ski_from_tables, stations
 
     if fidelity == "full":
         return build_ski(construction)
-    ski = build_ski(construction, n_stations=problem.search.search_stations, torsion="series")
-    return dataclasses.replace(ski, GJ=np.asarray(ski.GJ) * _insert_factor(problem, ski.xi))
+    xi = stations(construction.planform, problem.search.search_stations)
+    tab = section_tables(construction, xi, torsion="series", series_solver=SEARCH_SERIES_SOLVER)
+    tab["GJ"] = tab["GJ"] * _insert_factor(problem, xi)
+    return ski_from_tables(construction, xi, tab, "series")
 
 
 def _section_stiffness(problem: DesignProblem, construction, xi, fidelity: str):
@@ -89,7 +98,7 @@ def _section_stiffness(problem: DesignProblem, construction, xi, fidelity: str):
     if fidelity == "full":
         tab = section_tables(construction, xi)
         return tab["EI"], tab["GJ"]
-    tab = section_tables(construction, xi, torsion="series")
+    tab = section_tables(construction, xi, torsion="series", series_solver=SEARCH_SERIES_SOLVER)
     return tab["EI"], tab["GJ"] * _insert_factor(problem, xi)
 
 
@@ -131,7 +140,10 @@ def edge_line_load(ski, solution, n_stations: int):
     return xi, np.interp(xi, grid.xi, q)
 
 
-def _edge_load_residuals(ski, solve_case, objective: Objective, metrics: dict):
+def _edge_load_residuals(ski, solve_case, objective: Objective, metrics: dict,
+                         fidelity: str = "full"):
+    """Residuals of an ``edge_load`` objective; the peak pressure and carved radius of each
+    edge angle go into ``metrics`` at the full fidelity only (the search does not use them)."""
     out = []
     for j, angle in enumerate(objective.edge_angles):
         solution = solve_case(objective, angle)
@@ -142,10 +154,11 @@ def _edge_load_residuals(ski, solve_case, objective: Objective, metrics: dict):
             target = np.full_like(q, np.mean(q))
         scale = float(np.mean(np.abs(target)))
         out.append((q - target) / scale / math.sqrt(q.size * len(objective.edge_angles)))
-        summary = solution.summary()
         metrics[f"{objective.name}.line_load_cv[{j}]"] = float(np.std(q) / np.mean(q))
-        metrics[f"{objective.name}.peak_pressure_Pa[{j}]"] = summary["peak_pressure_Pa"]
-        metrics[f"{objective.name}.carved_radius_m[{j}]"] = summary["carved_radius_m"]
+        if fidelity == "full":
+            summary = solution.summary()
+            metrics[f"{objective.name}.peak_pressure_Pa[{j}]"] = summary["peak_pressure_Pa"]
+            metrics[f"{objective.name}.carved_radius_m[{j}]"] = summary["carved_radius_m"]
     return np.concatenate(out)
 
 
@@ -199,15 +212,14 @@ def constraint_values(problem: DesignProblem, construction, ski, metrics: dict,
     """The constraints of the problem as values g >= 0 when met, relative to their limits
     (in the order of :meth:`Constraints.names`); ``solve_case``: the evaluation's
     :func:`_case_solver` (None: a new one)."""
-    from skisim.construction import ski_inertia
+    from skisim.construction import core_min_thickness, ski_inertia
 
     c = problem.constraints
     core = construction.core
     mass, _, inertia = ski_inertia(ski)
     metrics["mass_kg"] = float(mass)
     metrics["swing_weight_kg_m2"] = float(inertia[2, 2])
-    metrics["min_core_thickness_m"] = float(min(core.tail_thickness, core.plateau_thickness,
-                                                core.shovel_thickness))
+    metrics["min_core_thickness_m"] = float(core_min_thickness(core))
     metrics["sidecut_radius_m"] = float(construction.planform.circle()[2])
     out = []
     if c.mass_max is not None:
@@ -218,8 +230,7 @@ def constraint_values(problem: DesignProblem, construction, ski, metrics: dict,
         out.append((metrics["min_core_thickness_m"] - c.min_core_thickness)
                    / c.min_core_thickness)
     if c.core_monotone:
-        out.append((core.plateau_thickness - core.tail_thickness) / core.plateau_thickness)
-        out.append((core.plateau_thickness - core.shovel_thickness) / core.plateau_thickness)
+        out.extend(core_monotonicity(core))
     if c.sidecut_radius_min is not None:
         out.append((metrics["sidecut_radius_m"] - c.sidecut_radius_min) / c.sidecut_radius_min)
     if c.sidecut_radius_max is not None:
@@ -231,6 +242,32 @@ def constraint_values(problem: DesignProblem, construction, ski, metrics: dict,
         metrics["peak_pressure_Pa"] = float(peak)
         out.append((c.peak_pressure_max - peak) / c.peak_pressure_max)
     return np.array(out, dtype=float)
+
+
+def core_monotonicity(core) -> tuple[float, float]:
+    """The two ``core_monotone`` constraint values (>= 0 when met) [-].
+
+    Plateau form: (t_plateau - t_tail) / t_plateau and (t_plateau - t_shovel) / t_plateau.
+
+    Spline form (control points t_0 ... t_n, steps s_i = (t_i+1 - t_i) / max t): the control
+    points rise to the thickest and fall after it (so does the PCHIP curve through them) if and
+    only if no step that falls is followed by one that rises, i.e. every
+    c_i = max(s_i, -max_{j > i} s_j) >= 0 (a rise, or never a rise again; capped at 1). The
+    values are min c_i over the rear half of the steps and over the front half: continuous in
+    the thicknesses (no switch where the thickest point moves), a flat step is allowed where
+    the core only falls after it.
+    """
+    from skisim.construction import SplineCoreProfile
+
+    if not isinstance(core, SplineCoreProfile):
+        return ((core.plateau_thickness - core.tail_thickness) / core.plateau_thickness,
+                (core.plateau_thickness - core.shovel_thickness) / core.plateau_thickness)
+    t = np.asarray(core.thickness)
+    steps = np.diff(t) / np.max(t)
+    later_rise = np.append(np.maximum.accumulate(steps[::-1])[::-1][1:], -np.inf)
+    c = np.minimum(np.maximum(steps, -later_rise), 1.0)
+    half = (c.size + 1) // 2
+    return float(np.min(c[:half])), float(np.min(c[half:])) if c.size > half else 1.0
 
 
 def evaluate(problem: DesignProblem, x, fidelity: str = "search") -> dict:
@@ -270,7 +307,7 @@ def evaluate(problem: DesignProblem, x, fidelity: str = "search") -> dict:
         parts = []
         for objective in problem.objectives:
             if objective.kind == "edge_load":
-                r = _edge_load_residuals(ski, solve_case, objective, metrics)
+                r = _edge_load_residuals(ski, solve_case, objective, metrics, fidelity)
             elif objective.kind == "carving_curve":
                 r = _carving_residuals(solve_case, objective, metrics)
             elif objective.kind == "bench":
