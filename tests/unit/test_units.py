@@ -245,3 +245,22 @@ def test_parse_unit_dimensions():
 def test_booleans_are_not_numbers():
     with pytest.raises(UnitError):
         to_si(True, "force")
+
+
+def test_a_unit_with_a_huge_exponent_is_read_but_not_kept_on_disk(tmp_path, monkeypatch):
+    """The fuzz test found a unit expression whose dimension exponent json cannot write
+    (ValueError, not OSError): reading it must still work, and the disk cache stays valid."""
+    import json
+
+    from skisim.io import units
+
+    monkeypatch.setenv("SKISIM_CACHE_DIR", str(tmp_path))
+    units._read_units.cache_clear()
+    try:
+        units._remember_unit("m**huge", 1.0, (0, 10 ** 5000, 0, 0))  # must not raise
+        units._remember_unit("km", 1000.0, (0, 1, 0, 0))
+        stored = json.loads((tmp_path / "units" / "units.json").read_text())
+        assert set(stored["units"]) == {"km"}
+        assert units.parse_unit("m**99999") == (1.0, (0, 99999, 0, 0))
+    finally:
+        units._read_units.cache_clear()

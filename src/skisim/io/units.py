@@ -310,6 +310,8 @@ def _remember_unit(text: str, factor: float, dimension: Dimension) -> None:
     path, key = _units_path(), _cache_key()
     if path is None or key is None:
         return
+    if not (math.isfinite(factor) and all(abs(e) <= 64 for e in dimension)):
+        return  # a fuzzed expression such as m**(10**5000): not worth keeping, nor JSON-able
     known = _read_units()
     known[text] = (factor, dimension)
     record = {"key": key, "units": {k: [f.hex(), list(d)] for k, (f, d) in known.items()}}
@@ -318,7 +320,7 @@ def _remember_unit(text: str, factor: float, dimension: Dimension) -> None:
 
         path.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_text(path, json.dumps(record, sort_keys=True), fsync=False)
-    except OSError:
+    except (OSError, ValueError):  # ValueError: a value json cannot write
         pass
 
 
