@@ -65,9 +65,13 @@ def plot_bench(lines, geometry: dict, summary: dict, path=None):
         _bench_marks(axes[1], geometry, test)
     axes[1].set_ylabel("rotation [deg]")
     axes[1].set_xlabel("xi, distance from the tail end [m]")
-    for ax in axes:
+    for ax, kind in zip(axes, ("bending", "torsion"), strict=True):
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+        else:  # the bench config ran no test of this kind: say so instead of an empty legend
+            ax.text(0.5, 0.5, f"no {kind} test in this bench run", transform=ax.transAxes,
+                    ha="center", va="center", color="0.4")
     balance = summary.get("balance")
     title = "Virtual bench (linear; triangles: supports, grey: clamp, dashed: load points)"
     if balance is not None:

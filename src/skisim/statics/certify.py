@@ -24,6 +24,7 @@ import numpy as np
 
 from ..specs import GRAVITY
 from . import kernel
+from .mesh import gauss_legendre
 from .problem import StaticProblem
 
 #: Largest relative equilibrium error of a certified solution, on the model's own rule.
@@ -57,7 +58,7 @@ def rule_points(nodes, subintervals: int, points: int):
     of ``subintervals`` equal parts of every element between ``nodes`` [m]."""
     cuts = np.linspace(nodes[:-1], nodes[1:], subintervals + 1, axis=1)
     lo, hi = cuts[:, :-1].ravel(), cuts[:, 1:].ravel()
-    g, gw = np.polynomial.legendre.leggauss(points)
+    g, gw = gauss_legendre(points)
     x = (lo[:, None] + (hi - lo)[:, None] * (g + 1) / 2).ravel()
     w = ((hi - lo)[:, None] * gw / 2).ravel()
     return x, w
@@ -81,9 +82,13 @@ class Rule:
     @classmethod
     def on(cls, mesh, subintervals: int, points: int) -> Rule:
         """The rule of ``points`` Gauss points on ``subintervals`` parts of every element."""
-        x, w = rule_points(mesh.nodes, subintervals, points)
+        def stations():
+            x, w = rule_points(mesh.nodes, subintervals, points)
+            return (x, w, *mesh.station_shapes(x))
+
+        x, w, dofs, n_h, n_theta = mesh.shared("rule", subintervals, points, build=stations)
         ski = mesh.ski
-        return cls(x, w, *mesh.station_shapes(x), ski.interp("camber", x),
+        return cls(x, w, dofs, n_h, n_theta, ski.interp("camber", x),
                    ski.interp("width", x) / 2, GRAVITY * ski.interp("mass_per_length", x))
 
     def balances(self, problem: StaticProblem, u) -> tuple[float, float, float, float]:

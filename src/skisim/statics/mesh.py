@@ -7,6 +7,7 @@ theta_i (edge angle) [rad]. An element couples nodes i and i+1, i.e. the six glo
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -16,6 +17,17 @@ from ..specs import Ski
 
 DOF_PER_NODE = 3
 BAND = 5  # lower = upper bandwidth of the global matrices
+
+
+@functools.lru_cache(maxsize=16)
+def gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``numpy.polynomial.legendre.leggauss(n)``, computed once per n (every new mesh and its
+    certification rules need a few; an inverse-design search builds a mesh per evaluation):
+    nodes on [-1, 1] and weights, read-only."""
+    nodes, weights = np.polynomial.legendre.leggauss(int(n))
+    nodes.setflags(write=False)
+    weights.setflags(write=False)
+    return nodes, weights
 
 
 def hermite(s, le):
@@ -37,6 +49,74 @@ def hermite(s, le):
     return n, dn, ddn
 
 
+_SHARED: dict = {}
+
+
+def _frozen(value):
+    if isinstance(value, np.ndarray):
+        value.setflags(write=False)
+    return value
+
+
+@functools.lru_cache(maxsize=32)
+def _uniform_geometry(length: float, ne: int, nq: int) -> dict:
+    """Everything of a uniform mesh of ``ne`` elements over ``length`` [m] with ``nq`` Gauss
+    points per element that does not depend on the ski's tables (read-only arrays shared by
+    every mesh of that geometry: an inverse-design search builds a ski, and a mesh, per
+    evaluation). Keys starting with ``_`` are for :class:`BeamMesh` only.
+
+    The maps of the snow terms, per element on the uniform mesh (every element has the same
+    length, so the same shape functions and quadrature weights at its points):
+
+    * ``shape_h``, ``shape_theta`` (6, nq): h and theta at an element's points from its six
+      unknowns, ``u[dofs] @ shape_h``;
+    * ``force_h``, ``force_theta`` (nq, 6): an element's residual from the line load and the
+      torque at its points, the quadrature weights included;
+    * ``jacobian_shapes`` (4 nq, 36): an element's Jacobian (flattened 6 x 6) from the four
+      point coefficients [c_hh, c_htheta, c_thetah, c_thetatheta] per point.
+    """
+    nodes = np.linspace(0.0, length, ne + 1)
+    le = np.diff(nodes)
+    if not np.allclose(le, le[0], rtol=1e-12, atol=0.0):
+        raise ValueError("the element maps need a uniform mesh")
+    g, gw = gauss_legendre(nq)
+    s = (g + 1) / 2  # (nq,)
+    x = nodes[:-1, None] + le[:, None] * s[None, :]  # (ne, nq)
+    w = le[:, None] * gw[None, :] / 2  # quadrature weights (ne, nq)
+    n, _, _ = hermite(np.broadcast_to(s, x.shape), le[:, None])
+    nb6 = np.zeros((*x.shape, 6))
+    nb6[..., [0, 1, 3, 4]] = n
+    nt6 = np.zeros((*x.shape, 6))
+    nt6[..., 2] = 1 - s
+    nt6[..., 5] = s
+    # element connectivity: global unknowns of each element
+    first = DOF_PER_NODE * np.arange(ne)
+    dofs = first[:, None] + np.arange(6)[None, :]
+    n_dofs = DOF_PER_NODE * (ne + 1)
+    rows = np.broadcast_to(dofs[:, :, None], (ne, 6, 6))
+    cols = np.broadcast_to(dofs[:, None, :], (ne, 6, 6))
+    # the 4-point rule of the linear stiffness
+    gk, gkw = gauss_legendre(4)
+    sk = (gk + 1) / 2
+    xk = nodes[:-1, None] + le[:, None] * sk[None, :]
+    wk = le[:, None] * gkw[None, :] / 2
+    _, _, ddnk = hermite(np.broadcast_to(sk, xk.shape), le[:, None])
+    nb, nt, w0 = nb6[0], nt6[0], w[0]  # (nq, 6), (nq, 6), (nq,)
+    terms = [w0[:, None, None] * n1[:, :, None] * n2[:, None, :]
+             for n1, n2 in ((nb, nb), (nb, nt), (nt, nb), (nt, nt))]
+    geometry = {
+        "nodes": nodes, "element_length": le, "x": x, "weight": w, "Nb": nb6, "Nt": nt6,
+        "dofs": dofs, "n_dofs": n_dofs, "dofs_flat": dofs.ravel(),
+        "band_index": ((BAND + rows - cols) * n_dofs + cols).ravel(),
+        "shape_h": np.ascontiguousarray(nb.T), "shape_theta": np.ascontiguousarray(nt.T),
+        "force_h": np.ascontiguousarray(w0[:, None] * nb),
+        "force_theta": np.ascontiguousarray(w0[:, None] * nt),
+        "jacobian_shapes": np.concatenate(terms).reshape(4 * len(w0), 36),
+        "_xk": xk, "_wk": wk, "_ddnk": ddnk,
+    }
+    return {name: _frozen(value) for name, value in geometry.items()}
+
+
 @dataclass(frozen=True, eq=False)
 class BeamMesh:
     """A uniform mesh over the whole ski and everything precomputed at its quadrature points."""
@@ -48,42 +128,22 @@ class BeamMesh:
     def __post_init__(self):
         set_ = object.__setattr__
         ne = int(self.n_elements)
-        nodes = np.linspace(0.0, self.ski.length, ne + 1)
-        le = np.diff(nodes)
-        g, gw = np.polynomial.legendre.leggauss(int(self.n_points))
-        s = (g + 1) / 2  # (nq,)
-        x = nodes[:-1, None] + le[:, None] * s[None, :]  # (ne, nq)
-        w = le[:, None] * gw[None, :] / 2  # quadrature weights (ne, nq)
-        n, dn, ddn = hermite(np.broadcast_to(s, x.shape), le[:, None])
-        nb6 = np.zeros((*x.shape, 6))
-        nb6[..., [0, 1, 3, 4]] = n
-        nt6 = np.zeros((*x.shape, 6))
-        nt6[..., 2] = 1 - s
-        nt6[..., 5] = s
-        set_(self, "nodes", nodes)
-        set_(self, "element_length", le)
-        set_(self, "x", x)
-        set_(self, "weight", w)
-        set_(self, "Nb", nb6)
-        set_(self, "Nt", nt6)
+        key = (float(self.ski.length), ne, int(self.n_points))
+        set_(self, "geometry_key", key)
+        geometry = _uniform_geometry(*key)
+        for name, value in geometry.items():
+            if not name.startswith("_"):
+                set_(self, name, value)
+        x, le = self.x, self.element_length
         # material and geometry at the quadrature points
         ski = self.ski
         set_(self, "half_width", ski.interp("width", x) / 2)
         set_(self, "camber", ski.interp("camber", x))
         set_(self, "mass_per_length", ski.interp("mass_per_length", x))
-        # element connectivity: global unknowns of each element
-        first = DOF_PER_NODE * np.arange(ne)
-        dofs = first[:, None] + np.arange(6)[None, :]
-        set_(self, "dofs", dofs)
-        set_(self, "n_dofs", DOF_PER_NODE * (ne + 1))
-        # linear stiffness: bending with a 3-point rule per element on EI (tables interpolated
+        # linear stiffness: bending with a 4-point rule per element on EI (tables interpolated
         # linearly), torsion likewise on GJ; integrands are then integrated exactly for
         # piecewise-linear data within an element to the rule's order.
-        gk, gkw = np.polynomial.legendre.leggauss(4)
-        sk = (gk + 1) / 2
-        xk = nodes[:-1, None] + le[:, None] * sk[None, :]
-        wk = le[:, None] * gkw[None, :] / 2
-        _, dnk, ddnk = hermite(np.broadcast_to(sk, xk.shape), le[:, None])
+        xk, wk, ddnk = geometry["_xk"], geometry["_wk"], geometry["_ddnk"]
         EI = ski.interp("EI", xk)
         GJ = ski.interp("GJ", xk)
         kb = np.einsum("eq,eqa,eqb->eab", wk * EI, ddnk, ddnk)
@@ -95,38 +155,23 @@ class BeamMesh:
         it = np.array([2, 5])
         ke[:, it[:, None], it[None, :]] = kt
         set_(self, "element_stiffness", ke)
-        rows = np.broadcast_to(dofs[:, :, None], (ne, 6, 6))
-        cols = np.broadcast_to(dofs[:, None, :], (ne, 6, 6))
-        set_(self, "band_index", ((BAND + rows - cols) * self.n_dofs + cols).ravel())
         set_(self, "stiffness_band", self.assemble_band(ke))
-        self._build_element_maps(nb6, nt6)
 
-    def _build_element_maps(self, nb6, nt6):
-        """Maps of the snow terms for the residual and the Jacobian, per element on the uniform
-        mesh (every element has the same length, so the same shape functions and quadrature
-        weights at its points): a few small dense products that stay in cache, no Python loop
-        over elements, no ``np.add.at`` (the global sums are one ``np.bincount`` each).
+    def station_key(self, *parts) -> tuple:
+        """A cache key of something that depends on this mesh's geometry only (its length, the
+        number of elements and points) and ``parts``: skis of one length share it."""
+        return (*self.geometry_key, *parts)
 
-        * ``shape_h``, ``shape_theta`` (6, nq): h and theta at an element's points from its six
-          unknowns, ``u[dofs] @ shape_h``;
-        * ``force_h``, ``force_theta`` (nq, 6): an element's residual from the line load and
-          the torque at its points, the quadrature weights included;
-        * ``jacobian_shapes`` (4 nq, 36): an element's Jacobian (flattened 6 x 6) from the four
-          point coefficients [c_hh, c_htheta, c_thetah, c_thetatheta] per point.
-        """
-        set_ = object.__setattr__
-        le = self.element_length
-        if not np.allclose(le, le[0], rtol=1e-12, atol=0.0):
-            raise ValueError("the element maps need a uniform mesh")
-        nb, nt, w = nb6[0], nt6[0], self.weight[0]  # (nq, 6), (nq, 6), (nq,)
-        set_(self, "shape_h", np.ascontiguousarray(nb.T))
-        set_(self, "shape_theta", np.ascontiguousarray(nt.T))
-        set_(self, "force_h", np.ascontiguousarray(w[:, None] * nb))
-        set_(self, "force_theta", np.ascontiguousarray(w[:, None] * nt))
-        terms = [w[:, None, None] * n1[:, :, None] * n2[:, None, :]
-                 for n1, n2 in ((nb, nb), (nb, nt), (nt, nb), (nt, nt))]
-        set_(self, "jacobian_shapes", np.concatenate(terms).reshape(4 * len(w), 36))
-        set_(self, "dofs_flat", self.dofs.ravel())
+    def shared(self, *parts, build):
+        """``build()`` once per :meth:`station_key` ``(*parts)`` (its arrays made read-only and
+        shared by every mesh of this geometry)."""
+        key = self.station_key(*parts)
+        hit = _SHARED.get(key)
+        if hit is None:
+            if len(_SHARED) > 256:
+                _SHARED.clear()
+            hit = _SHARED[key] = tuple(_frozen(value) for value in build())
+        return hit
 
     @cached_property
     def sidecut_radius(self) -> float:
@@ -210,7 +255,12 @@ class BeamMesh:
 
     def load_vectors(self, x_b: float, plate: float):
         """Global vectors of a unit uniform normal force, a unit couple My and a unit torque Mx
-        spread over the plate [x_b - plate/2, x_b + plate/2] (point loads for plate = 0)."""
+        spread over the plate [x_b - plate/2, x_b + plate/2] (point loads for plate = 0);
+        read-only, shared by the meshes of one geometry."""
+        return self.shared("load", float(x_b), float(plate),
+                           build=lambda: self._load_vectors(float(x_b), float(plate)))
+
+    def _load_vectors(self, x_b: float, plate: float):
         n = self.n_dofs
         if plate <= 0:
             xs, ws = np.array([x_b]), np.array([1.0])
@@ -218,7 +268,7 @@ class BeamMesh:
         else:
             a, b = x_b - plate / 2, x_b + plate / 2
             cuts = np.concatenate([[a], self.nodes[(self.nodes > a) & (self.nodes < b)], [b]])
-            g, gw = np.polynomial.legendre.leggauss(4)
+            g, gw = gauss_legendre(4)
             lo, hi = cuts[:-1, None], cuts[1:, None]
             xs = (lo + (hi - lo) * (g + 1) / 2).ravel()
             ws = ((hi - lo) * gw / 2).ravel()

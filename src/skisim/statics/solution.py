@@ -54,9 +54,13 @@ def _output_stations(mesh, solver):
         if len(_STATIONS) > 32:
             _STATIONS.clear()
         ski = mesh.ski
-        xi = np.linspace(0.0, ski.length, n)
-        hit = (mesh, xi, *mesh.station_shapes(xi), ski.width_at(xi) / 2,
-               ski.interp("camber", xi))
+
+        def stations():
+            xi = np.linspace(0.0, ski.length, n)
+            return (xi, *mesh.station_shapes(xi))
+
+        xi, dofs, n_h, n_theta = mesh.shared("output", n, build=stations)
+        hit = (mesh, xi, dofs, n_h, n_theta, ski.width_at(xi) / 2, ski.interp("camber", xi))
         _STATIONS[key] = hit
     return hit[1:]
 
