@@ -73,8 +73,8 @@ def lookup(config: dict, dotted: str):
 
 def _column(values: list):
     """A numpy column for a list of scalars (float with NaN for None, or str)."""
-    present = [v for v in values if v is not None]
-    if present and all(isinstance(v, bool | int | float) for v in present):
+    kinds = {type(v) for v in values} - {type(None)}
+    if kinds and all(issubclass(kind, bool | int | float) for kind in kinds):
         return np.array([np.nan if v is None else float(v) for v in values], dtype=float)
     return np.array(["" if v is None else str(v) for v in values], dtype=object)
 
@@ -117,14 +117,11 @@ def assemble_dataset(study, configs: list[dict], keys: list[str], records: dict[
                   for cfg, case in zip(configs, study.cases, strict=True)]
         coords[key] = ("case", _column(values),
                        {"long_name": f"swept config key {key}", "units": config_units(key)})
-    metric_names: list[str] = []
-    for key in keys:
-        for name in records.get(key, {}).get("metrics", {}):
-            if name not in metric_names:
-                metric_names.append(name)
+    metrics = [records.get(key, {}).get("metrics", {}) for key in keys]
+    metric_names = list(dict.fromkeys(name for case in metrics for name in case))
     data_vars = {}
     for name in metric_names:
-        values = [records.get(key, {}).get("metrics", {}).get(name) for key in keys]
+        values = [case.get(name) for case in metrics]
         name_out = f"metric_{name}" if name in coords or name in RESERVED else name
         data_vars[name_out] = ("case", _column(values),
                                {"long_name": name.replace("_", " "), "units": metric_units(name)})
@@ -230,6 +227,20 @@ def write_netcdf(dataset, path: Path) -> Path:
     return path
 
 
+def _csv_column(values: np.ndarray) -> list[str]:
+    """The CSV text of one column: floats by ``repr`` (they read back bit for bit), NaN as an
+    empty cell, anything else by ``str``."""
+    if values.dtype.kind == "f":
+        return ["" if math.isnan(v) else repr(v) for v in values.tolist()]
+    out = []
+    for value in values.tolist():
+        if isinstance(value, float | np.floating):
+            out.append("" if math.isnan(value) else repr(float(value)))
+        else:
+            out.append(str(value))
+    return out
+
+
 def write_csv(dataset, path: Path) -> Path:
     """study.csv: one row per case (case, swept keys, status, metrics, wall time, error, key)."""
     from skisim.io.atomic import atomic_path
@@ -243,16 +254,8 @@ def write_csv(dataset, path: Path) -> Path:
     with atomic_path(path) as tmp, tmp.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(columns)
-        arrays = [dataset[name].values for name in columns]  # once: indexing xarray is slow
-        for i in range(dataset.sizes["case"]):
-            row = []
-            for values in arrays:
-                value = values[i]
-                if isinstance(value, float | np.floating):
-                    row.append("" if math.isnan(value) else repr(float(value)))
-                else:
-                    row.append(str(value))
-            writer.writerow(row)
+        writer.writerows(zip(*(_csv_column(dataset[name].values) for name in columns),
+                             strict=True))
     return path
 
 
