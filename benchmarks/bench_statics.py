@@ -82,6 +82,11 @@ class EinsumProblem(StaticProblem):
               - np.einsum("eq,eqa,eqb->eab", W * (k * d2 * da - k * d3 * cos), Nt, Nt))
         return m.stiffness_band + m.assemble_band(Je)
 
+    def scaled_norm(self, R, u, theta_target):
+        """Euclidean norm of the scaled residual plus the edge-angle constraint."""
+        r = R * self.row_scale
+        return (float(r @ r) + (self.theta_b(u) - theta_target) ** 2) ** 0.5
+
     def residual_floor(self, u):
         clipped = np.minimum(np.abs(u), self.state_bounds)
         return 2.5e-16 * float(np.max(self.mesh.band_matvec(self.abs_stiffness_band, clipped)

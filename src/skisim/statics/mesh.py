@@ -157,15 +157,10 @@ class BeamMesh:
         set_(self, "element_stiffness", ke)
         set_(self, "stiffness_band", self.assemble_band(ke))
 
-    def station_key(self, *parts) -> tuple:
-        """A cache key of something that depends on this mesh's geometry only (its length, the
-        number of elements and points) and ``parts``: skis of one length share it."""
-        return (*self.geometry_key, *parts)
-
     def shared(self, *parts, build):
-        """``build()`` once per :meth:`station_key` ``(*parts)`` (its arrays made read-only and
-        shared by every mesh of this geometry)."""
-        key = self.station_key(*parts)
+        """``build()`` once per geometry of the mesh (its length, the number of elements and
+        points: skis of one length share it) and ``parts``; its arrays made read-only."""
+        key = (*self.geometry_key, *parts)
         hit = _SHARED.get(key)
         if hit is None:
             if len(_SHARED) > 256:
@@ -202,46 +197,9 @@ class BeamMesh:
                 out[-d:] += band[row, : n + d] * u[: n + d]
         return out
 
-    def at_points(self, u) -> tuple[np.ndarray, np.ndarray]:
-        """Deflection h and edge angle theta at the quadrature points (ne, nq)."""
-        ue = u[self.dofs]
-        return np.einsum("eqj,ej->eq", self.Nb, ue), np.einsum("eqj,ej->eq", self.Nt, ue)
-
-    def shape_at(self, xi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Global vectors whose dot products with u give h, h' and theta at station ``xi``,
-        and the global dof indices they act on: (dofs, n_h, dn_h, n_theta)."""
-        ne = self.n_elements
-        le = self.element_length
-        e = int(np.clip(np.searchsorted(self.nodes, xi, side="right") - 1, 0, ne - 1))
-        s = (xi - self.nodes[e]) / le[e]
-        n, dn, _ = hermite(np.array([s]), np.array([le[e]]))
-        nh = np.zeros(6)
-        dnh = np.zeros(6)
-        nth = np.zeros(6)
-        nh[[0, 1, 3, 4]] = n[0]
-        dnh[[0, 1, 3, 4]] = dn[0]
-        nth[[2, 5]] = [1 - s, s]
-        return self.dofs[e], nh, dnh, nth
-
-    def evaluate(self, u, xi) -> dict:
-        """h, h' and theta at arbitrary stations ``xi`` (1-D array) from the nodal solution."""
-        xi = np.asarray(xi, dtype=float)
-        ne = self.n_elements
-        e = np.clip(np.searchsorted(self.nodes, xi, side="right") - 1, 0, ne - 1)
-        le = self.element_length[e]
-        s = (xi - self.nodes[e]) / le
-        n, dn, _ = hermite(s, le)
-        ue = u[self.dofs[e]]
-        hb = ue[:, [0, 1, 3, 4]]
-        return {
-            "h": np.einsum("xj,xj->x", n, hb),
-            "dh": np.einsum("xj,xj->x", dn, hb),
-            "theta": (1 - s) * ue[:, 2] + s * ue[:, 5],
-        }
-
     def station_shapes(self, xi) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`evaluate` as a local linear map, for stations visited often: per station
-        ``xi`` [m] the six global unknowns of its element (len(xi), 6) and the shape functions
+        """h and theta at stations ``xi`` [m] from the nodal solution as a local linear map: per
+        station the six global unknowns of its element (len(xi), 6) and the shape functions
         that give h [m] and theta [rad] from them (len(xi), 6 each)."""
         xi = np.asarray(xi, dtype=float)
         e = np.clip(np.searchsorted(self.nodes, xi, side="right") - 1, 0, self.n_elements - 1)

@@ -72,9 +72,9 @@ class StaticProblem:
         self.x_b = float(binding_xi)
         self.plate_length = float(plate_length)
         self.f_fz, self.f_my, self.f_mx = mesh.load_vectors(self.x_b, self.plate_length)
-        dofs, _, _, nth = mesh.shape_at(self.x_b)
+        dofs, _, n_theta = mesh.station_shapes([self.x_b])
         self.theta_b_vector = np.zeros(mesh.n_dofs)
-        self.theta_b_vector[dofs] += nth
+        self.theta_b_vector[dofs[0]] += n_theta[0]
         self.point_weight = mesh.weight.ravel()
         self.camber = mesh.camber.ravel()
         self.half_width = mesh.half_width.ravel()
@@ -136,11 +136,3 @@ class StaticProblem:
         :data:`STATE_BOUNDS`, so a runaway iterate cannot lower the bar it has to pass."""
         return kernel.scaled_floor(self.abs_stiffness_band, u, self.state_bounds,
                                    self.row_scale)
-
-    def scaled_norm(self, R, u, theta_target: float | None) -> float:
-        """Euclidean norm of the scaled residual (plus the edge-angle constraint)."""
-        r = R * self.row_scale
-        value = float(r @ r)
-        if theta_target is not None:
-            value += (self.theta_b(u) - theta_target) ** 2
-        return value ** 0.5
