@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..specs import Ski, Snow, SpecError, StaticLoad
-from .moment_mode import POLISH_ITERATIONS
+from .moment_mode import POLISH_ITERATIONS, stable_moment_solve
 from .newton import NewtonResult, SolverError, newton
 from .problem import StaticProblem
 from .solver import (
@@ -27,33 +27,24 @@ from .solver import (
     certified_solution,
     check_load,
     mesh_for,
+    mirrored,
     solve_problem,
 )
-from .starts import MAX_ROLL, conforming_start
-
-
-def _mirror(result: NewtonResult) -> NewtonResult:
-    """The mirror image: theta -> -theta, Mx -> -Mx."""
-    u = result.u.copy()
-    u[2::3] = -u[2::3]
-    return NewtonResult(u, -result.Mx, result.iterations, result.residual, result.jacobian)
+from .starts import conforming_start
 
 
 def _positive(result: NewtonResult, problem) -> NewtonResult:
     """The solution mirrored to a non-negative edge angle at the binding."""
-    return _mirror(result) if problem.theta_b(result.u) < 0 else result
+    return mirrored(result) if problem.theta_b(result.u) < 0 else result
 
 
 def _warm_moment_solve(problem, Mx, previous: NewtonResult, solver):
     """Mx mode from the previous case's solution; None unless it lands on the stable branch."""
-    try:
-        result = newton(problem, previous.u, abs(Mx), None, solver.tolerance,
-                        min(solver.max_iterations, POLISH_ITERATIONS))
-    except SolverError:
+    result = stable_moment_solve(problem, previous.u, abs(Mx), solver.tolerance,
+                                 min(solver.max_iterations, POLISH_ITERATIONS))
+    if result is None:
         return None
-    if 0 < problem.theta_b(result.u) < MAX_ROLL and result.holding_stiffness(problem) > 0:
-        return result if Mx >= 0 else _mirror(result)
-    return None
+    return result if Mx >= 0 else mirrored(result)
 
 
 #: Newton iterations of a warm start before the case starts cold instead.
@@ -94,7 +85,7 @@ def _solve_case(problem, load, solver, previous: Neighbour | None):
     if near:
         warm = _warm_edge_solve(problem, abs(load.edge_angle), previous, solver)
         if warm is not None:
-            return warm if math.copysign(1.0, load.edge_angle) > 0 else _mirror(warm)
+            return warm if math.copysign(1.0, load.edge_angle) > 0 else mirrored(warm)
     return solve_problem(problem, load, solver)
 
 

@@ -77,6 +77,11 @@ class HoldingPoint:
         step = theta - self.theta
         return self.result.u + step * self.tangent, self.Mx + step * self.slope
 
+    def tangent_root(self, Mx: float) -> float:
+        """The angle [rad] where the path's tangent line here reaches ``Mx`` [N m]: one Newton
+        step on theta (needs a positive slope)."""
+        return self.theta + (Mx - self.Mx) / self.slope
+
 
 def point_of(problem: StaticProblem, result: NewtonResult) -> HoldingPoint:
     """The path point of a converged solve."""
@@ -116,21 +121,28 @@ def _on_stable_branch(problem, result) -> bool:
             and result.holding_stiffness(problem) > 0)
 
 
+def stable_moment_solve(problem, u, Mx, tolerance, iterations):
+    """Newton in Mx mode from ``u``; None unless it converges within ``iterations`` onto the
+    stable branch."""
+    try:
+        result = newton(problem, u, Mx, None, tolerance, iterations)
+    except SolverError:
+        return None
+    return result if _on_stable_branch(problem, result) else None
+
+
 def _polish(problem, Mx, point: HoldingPoint, tolerance, max_iterations):
     """Newton in Mx mode from the predictor at the root of the path's tangent line; None unless
     it converges quickly onto the stable branch near that root."""
     if not point.slope > 0:
         return None
-    theta = point.theta + (Mx - point.Mx) / point.slope
+    theta = point.tangent_root(Mx)
     if not 0 < theta < MAX_ROLL:
         return None
-    u, _ = point.predict(theta)
-    try:
-        result = newton(problem, u, Mx, None, tolerance, min(max_iterations, POLISH_ITERATIONS))
-    except SolverError:
-        return None
-    close = abs(problem.theta_b(result.u) - theta) < 10 * POLISH_RANGE
-    return result if close and _on_stable_branch(problem, result) else None
+    result = stable_moment_solve(problem, point.predict(theta)[0], Mx, tolerance,
+                                  min(max_iterations, POLISH_ITERATIONS))
+    close = result is not None and abs(problem.theta_b(result.u) - theta) < 10 * POLISH_RANGE
+    return result if close else None
 
 
 def _direct(problem, Mx, first: HoldingPoint | None, tolerance, max_iterations):
@@ -141,18 +153,15 @@ def _direct(problem, Mx, first: HoldingPoint | None, tolerance, max_iterations):
     the stable branch."""
     if first is None or not first.slope > 0:
         return None
-    theta = first.theta + (Mx - first.Mx) / first.slope
+    theta = first.tangent_root(Mx)
     if not theta < DIRECT_MAX_ANGLE:
         return None
     if theta < DIRECT_CONFORMING_BELOW:  # far below the first point: its tangent misleads
         u = conforming_start(problem, max(theta, DIRECT_MIN_ANGLE))
     else:
         u, _ = first.predict(theta)
-    try:
-        result = newton(problem, u, Mx, None, tolerance, min(max_iterations, DIRECT_ITERATIONS))
-    except SolverError:
-        return None
-    return result if _on_stable_branch(problem, result) else None
+    return stable_moment_solve(problem, u, Mx, tolerance,
+                                min(max_iterations, DIRECT_ITERATIONS))
 
 
 def _fold(problem, lo: HoldingPoint, theta_past: float, tolerance, max_iterations):
@@ -233,7 +242,7 @@ def _next_angle(lo, lo_theta, hi, best, Mx):
     else bisection."""
     theta = _hermite_root(lo, hi, Mx) if lo is not None else None
     if theta is None and best.slope > 0:
-        theta = best.theta + (Mx - best.Mx) / best.slope
+        theta = best.tangent_root(Mx)
     if theta is None or not lo_theta < theta < hi.theta:
         theta = 0.5 * (lo_theta + hi.theta)
     return theta

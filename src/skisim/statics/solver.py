@@ -141,7 +141,8 @@ def check_load(ski: Ski, load: StaticLoad, x_b: float, weight: float) -> None:
                             "roll over its edge")
 
 
-def _mirrored(result: NewtonResult) -> NewtonResult:
+def mirrored(result: NewtonResult) -> NewtonResult:
+    """The mirror image of a solution: theta -> -theta at every node, Mx -> -Mx."""
     u = result.u.copy()
     u[2::3] = -u[2::3]
     return NewtonResult(u, -result.Mx, result.iterations, result.residual, result.jacobian)
@@ -160,7 +161,7 @@ def solve_problem(problem: StaticProblem, load: StaticLoad, solver: PressureSolv
     else:
         result = solve_for_moment(problem, abs(load.Mx), tol, iters)
         negative = math.copysign(1.0, load.Mx) < 0
-    return _mirrored(result) if negative else result
+    return mirrored(result) if negative else result
 
 
 def certified_solution(problem, load, result: NewtonResult, solver, t0) -> PressureSolution:
