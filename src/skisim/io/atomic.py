@@ -81,7 +81,8 @@ def _new_temporary(target: Path) -> tuple[int, str]:
     (open descriptor, name). Like ``tempfile.mkstemp`` but without its per-call overhead and
     its 0600 mode (the study cache writes one small file per case)."""
     suffix = target.suffix or ".tmp"
-    for attempt in range(100):
+    made_parent = False
+    for _ in range(100):
         name = os.path.join(target.parent,
                             f".{target.name}.{os.getpid()}{secrets.token_hex(4)}{suffix}")
         try:
@@ -89,13 +90,10 @@ def _new_temporary(target: Path) -> tuple[int, str]:
         except FileExistsError:
             continue
         except FileNotFoundError:
-            if attempt:
+            if made_parent:
                 raise
-            target.parent.mkdir(parents=True, exist_ok=True)
-            try:
-                return os.open(name, _TEMPORARY_FLAGS, 0o666), name
-            except FileExistsError:
-                continue
+            target.parent.mkdir(parents=True, exist_ok=True)  # then try again
+            made_parent = True
     raise FileExistsError(f"no unused temporary name beside {target}")
 
 
