@@ -100,19 +100,10 @@ class Rule:
                                     self.weight_per_length, problem.k)
 
 
-_RULES: dict = {}
-
-
 def _rules(mesh) -> tuple[Rule, Rule]:
-    """The model's rule and the fine rule on ``mesh`` (cached)."""
-    hit = _RULES.get(id(mesh))
-    if hit is None or hit[0] is not mesh:
-        if len(_RULES) > 32:
-            _RULES.clear()
-        hit = (mesh, Rule.on(mesh, 1, mesh.n_points),
-               Rule.on(mesh, FINE_SUBINTERVALS, FINE_POINTS))
-        _RULES[id(mesh)] = hit
-    return hit[1], hit[2]
+    """The model's rule and the fine rule on ``mesh`` (built once per mesh)."""
+    return mesh.own("rules", build=lambda: (Rule.on(mesh, 1, mesh.n_points),
+                                            Rule.on(mesh, FINE_SUBINTERVALS, FINE_POINTS)))
 
 
 def balance_errors(problem: StaticProblem, u, Mx: float, rule: Rule,

@@ -157,6 +157,15 @@ class BeamMesh:
         set_(self, "element_stiffness", ke)
         set_(self, "stiffness_band", self.assemble_band(ke))
 
+    def own(self, *parts, build):
+        """``build()`` once per mesh and ``parts`` (kept on the mesh, gone with it): what
+        depends on this ski's tables too."""
+        memo = self.__dict__.setdefault("_own", {})  # a frozen dataclass: not via setattr
+        hit = memo.get(parts)
+        if hit is None:
+            hit = memo[parts] = build()
+        return hit
+
     def shared(self, *parts, build):
         """``build()`` once per geometry of the mesh (its length, the number of elements and
         points: skis of one length share it) and ``parts``; its arrays made read-only."""

@@ -40,29 +40,22 @@ class OutputGrid:
     edge_y: np.ndarray  #: loaded edge projected on the snow, across [m]
 
 
-_STATIONS: dict = {}
-
-
 def _output_stations(mesh, solver):
-    """The output stations of ``mesh`` at the solver's resolution, cached per mesh: xi [m],
-    their elements' unknowns and shape functions (:meth:`BeamMesh.station_shapes`), the
-    half-width [m] and the camber [m] there."""
+    """The output stations of ``mesh`` at the solver's resolution, built once per mesh: xi
+    [m], their elements' unknowns and shape functions (:meth:`BeamMesh.station_shapes`, shared
+    by the meshes of one geometry), the half-width [m] and the camber [m] there."""
     n = solver.n_elements * solver.output_per_element + 1
-    key = (id(mesh), n)
-    hit = _STATIONS.get(key)
-    if hit is None or hit[0] is not mesh:
-        if len(_STATIONS) > 32:
-            _STATIONS.clear()
-        ski = mesh.ski
+    ski = mesh.ski
 
-        def stations():
-            xi = np.linspace(0.0, ski.length, n)
-            return (xi, *mesh.station_shapes(xi))
+    def stations():
+        xi = np.linspace(0.0, ski.length, n)
+        return (xi, *mesh.station_shapes(xi))
 
+    def build():
         xi, dofs, n_h, n_theta = mesh.shared("output", n, build=stations)
-        hit = (mesh, xi, dofs, n_h, n_theta, ski.width_at(xi) / 2, ski.interp("camber", xi))
-        _STATIONS[key] = hit
-    return hit[1:]
+        return xi, dofs, n_h, n_theta, ski.width_at(xi) / 2, ski.interp("camber", xi)
+
+    return mesh.own("output", n, build=build)
 
 
 @dataclass(frozen=True)

@@ -40,22 +40,16 @@ def _mean_contact_half_width(ski) -> float:
     return float(np.mean(ski.width_at(xi))) / 2
 
 
-_GEOMETRY: dict = {}
-
-
 def _node_geometry(mesh):
     """Half-width [m] and camber [m] at the nodes, the nodes between the contact points and
-    the mean contact half-width [m] of ``mesh`` (cached per mesh)."""
-    hit = _GEOMETRY.get(id(mesh))
-    if hit is None or hit[0] is not mesh:
-        if len(_GEOMETRY) > 32:
-            _GEOMETRY.clear()
+    the mean contact half-width [m] of ``mesh`` (built once per mesh)."""
+    def build():
         ski, x = mesh.ski, mesh.nodes
         inside = (x >= ski.tail_contact_xi) & (x <= ski.shovel_contact_xi)
-        hit = (mesh, ski.width_at(x) / 2, ski.interp("camber", x), inside,
-               _mean_contact_half_width(ski))
-        _GEOMETRY[id(mesh)] = hit
-    return hit[1:]
+        return (ski.width_at(x) / 2, ski.interp("camber", x), inside,
+                _mean_contact_half_width(ski))
+
+    return mesh.own("node geometry", build=build)
 
 
 def _gradient(f, x):
