@@ -12,6 +12,15 @@ def figure_module():
     return plt
 
 
+def empty_panel(ax, text: str, *, shared_x: bool = False) -> None:
+    """Say on a panel that has nothing to draw why (``text``), without a scale that would
+    measure nothing (the x scale kept where ``shared_x``: it is the other panels' too)."""
+    ax.text(0.5, 0.5, text, ha="center", va="center", color="0.4", transform=ax.transAxes)
+    ax.set_yticks([])
+    if not shared_x:
+        ax.set_xticks([])
+
+
 def finish(fig, path, dpi: int = 150):
     """Return ``fig`` when ``path`` is None; otherwise save it to ``path``, close it and
     return the path."""

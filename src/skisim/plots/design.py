@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import figure_module, finish
+from . import empty_panel, figure_module, finish
 
 __all__ = ["plot_design", "plot_front"]
 
@@ -44,7 +44,7 @@ def plot_design(before: dict, after: dict, history, path=None):
             ax.plot(xi, np.asarray(q) / 1e3, label=f"{name} {label}", **style)
     ax.set_ylabel("line load on the snow [kN/m]")
     if not after["edge"]:
-        ax.text(0.5, 0.5, "no edge-load objective", ha="center", transform=ax.transAxes)
+        empty_panel(ax, "no edge-load objective")
     ax = axes[1, 1]
     for label, lines, style in styles:
         for name, radii in lines["carve"].items():
@@ -52,7 +52,7 @@ def plot_design(before: dict, after: dict, history, path=None):
     ax.set_xlabel("edge angle of the objective (index)")
     ax.set_ylabel("carved radius [m]")
     if not after["carve"]:
-        ax.text(0.5, 0.5, "no carving-curve objective", ha="center", transform=ax.transAxes)
+        empty_panel(ax, "no carving-curve objective")
     ax = axes[2, 0]
     keys = list(after["bench"])
     ratio = [after["bench"][k] / before["bench"][k] for k in keys]

@@ -14,7 +14,7 @@ import math
 import re
 from pathlib import Path
 
-from . import figure_module, finish
+from . import empty_panel, figure_module, finish
 
 MAX_PANELS = 9
 
@@ -44,8 +44,7 @@ def _draw_panel(ax, result: dict, title: str) -> None:
     entries = result.get("inputs")
     ax.set_title(title, fontsize=8)
     if not entries:
-        ax.text(0.5, 0.5, "too few complete designs", ha="center", va="center",
-                transform=ax.transAxes)
+        empty_panel(ax, "too few complete designs")
         return
     labels = [e["key"] for e in entries]
     positions = list(range(len(entries)))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import figure_module, finish
+from . import empty_panel, figure_module, finish
 
 _BENDING = (("three_point", "three-point bending"), ("cantilever_fore", "cantilever, forebody"),
             ("cantilever_aft", "cantilever, afterbody"))
@@ -69,9 +69,8 @@ def plot_bench(lines, geometry: dict, summary: dict, path=None):
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
-        else:  # the bench config ran no test of this kind: say so instead of an empty legend
-            ax.text(0.5, 0.5, f"no {kind} test in this bench run", transform=ax.transAxes,
-                    ha="center", va="center", color="0.4")
+        else:  # the bench ran no test of this kind: say so instead of an empty legend
+            empty_panel(ax, f"no {kind} test in this bench run", shared_x=True)
     balance = summary.get("balance")
     title = "Virtual bench (linear; triangles: supports, grey: clamp, dashed: load points)"
     if balance is not None:
