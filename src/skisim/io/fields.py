@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import typing
 from collections.abc import Iterable, Mapping
@@ -155,8 +156,22 @@ def _unit_tag(field_info) -> UnitTag | None:
     return None
 
 
-_KEYS: dict[type, tuple[str, ...]] = {}
-_ANGLES: dict[type, tuple[str, ...]] = {}
+@functools.cache
+def _angle_fields(model: type) -> tuple[str, ...]:
+    return tuple(name for name, info in model.model_fields.items()
+                 if (tag := _unit_tag(info)) is not None and tag.dimension == "angle")
+
+
+@functools.cache
+def _keys(model: type) -> tuple[str, ...]:
+    out = []
+    for name, info in model.model_fields.items():
+        sub = section_model(info.annotation)
+        if sub is not None:
+            out.extend(f"{name}.{k}" for k in sub.keys())
+        else:
+            out.append(name)
+    return tuple(out)
 
 
 class ConfigSection(BaseModel):
@@ -170,12 +185,7 @@ class ConfigSection(BaseModel):
     @classmethod
     def angle_fields(cls) -> list[str]:
         """The fields in angle units (each also accepted as ``<name>_deg``; once per model)."""
-        cached = _ANGLES.get(cls)
-        if cached is None:
-            cached = _ANGLES[cls] = tuple(
-                name for name, info in cls.model_fields.items()
-                if (tag := _unit_tag(info)) is not None and tag.dimension == "angle")
-        return list(cached)
+        return list(_angle_fields(cls))
 
     @model_validator(mode="before")
     @classmethod
@@ -204,17 +214,7 @@ class ConfigSection(BaseModel):
     @classmethod
     def keys(cls) -> list[str]:
         """Dotted keys (relative to the section) that may be set (computed once per model)."""
-        cached = _KEYS.get(cls)
-        if cached is None:
-            out = []
-            for name, info in cls.model_fields.items():
-                sub = section_model(info.annotation)
-                if sub is not None:
-                    out.extend(f"{name}.{k}" for k in sub.keys())
-                else:
-                    out.append(name)
-            cached = _KEYS[cls] = tuple(out)
-        return list(cached)
+        return list(_keys(cls))
 
     def resolved(self) -> dict:
         """The section as a plain dict; unset optional keys left out."""
