@@ -22,8 +22,11 @@ if TYPE_CHECKING:
 # dataclasses, hashlib and pathlib are imported where they are used: importing skisim.api (this
 # module) stays cheap for commands that never build a ski.
 
-__all__ = ["build_load", "build_ski", "build_snow", "build_solver", "given", "CaseClock",
-           "ski_cache_dir"]
+__all__ = ["build_load", "build_load_reading", "build_ski", "build_snow", "build_solver", "given",
+           "CaseClock", "ski_cache_dir"]
+
+#: Keys of ``[load]`` that say how the load is read (-> LoadReading's fields), not the load.
+READING_KEYS = {"reading": "name", "boot_height": "boot_height"}
 
 #: Keys of ``[ski]`` that scale the stiffness tables instead of describing the ski.
 SKI_SCALE_KEYS = ("stiffness_scale", "EI_scale", "GJ_scale")
@@ -236,7 +239,22 @@ def build_load(cfg: Mapping):
 
         raise ConfigError("load", None, "missing section: give [load] with Fz and Mx or "
                           "edge_angle")
-    return StaticLoad(**section)
+    return StaticLoad(**{k: v for k, v in section.items() if k not in READING_KEYS})
+
+
+def build_load_reading(cfg: Mapping):
+    """The :class:`skisim.specs.LoadReading` of a config's ``[load]`` section (its ``reading``
+    and ``boot_height``; unset: the ski-frame reading).
+
+    Parameters
+    ----------
+    cfg : dict
+        A resolved ``pressure`` config.
+    """
+    from skisim.specs import LoadReading
+
+    section = cfg.get("load") or {}
+    return LoadReading(**{READING_KEYS[k]: section[k] for k in READING_KEYS if k in section})
 
 
 def build_solver(cfg: Mapping):

@@ -19,12 +19,19 @@ neighbours are left to :func:`skisim.statics.solve_batch`.
 from __future__ import annotations
 
 import json
+import math
 import time
 from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
-from .common import build_load, build_ski, build_snow, build_solver
+from .common import build_load, build_load_reading, build_ski, build_snow, build_solver
 
-__all__ = ["run_pressure", "solution", "iter_pressure_batch", "warm_start_order", "group_key"]
+if TYPE_CHECKING:
+    from skisim.specs import LoadReading, Snow, StaticLoad
+
+__all__ = ["run_pressure", "solution", "iter_pressure_batch", "warm_start_order", "group_key",
+           "ReadLoad", "read_load", "solve_read", "ReadSolution"]
 
 #: The config sections that make a group of the batch path (one ski, snow and solver spec).
 GROUP_SECTIONS = ("ski", "snow", "solver")
@@ -32,19 +39,145 @@ GROUP_SECTIONS = ("ski", "snow", "solver")
 LOAD_ORDER = ("plate_length", "binding_xi", "My", "Fz", "edge_angle", "Mx")
 
 
+@dataclass(frozen=True)
+class ReadLoad:
+    """A static load read one way (:class:`skisim.specs.LoadReading`): what the solver gets.
+
+    Parameters
+    ----------
+    reading : LoadReading
+        How the given load was read.
+    load : StaticLoad
+        The load of the solve: Fz normal to the base. [N, N m, rad]
+    k : float
+        The foundation stiffness of the solve. [N/m^3]
+    boot_couple : float
+        Fz H sin(theta) of a snow-normal Fz applied at boot height H (0 otherwise): the part
+        of the moment about the base's centre line that the seed's Mx does not include. [N m]
+    """
+
+    reading: LoadReading
+    load: StaticLoad
+    k: float
+    boot_couple: float = 0.0
+
+
+def read_load(load: StaticLoad, k: float, reading: LoadReading) -> ReadLoad:
+    """The ski-frame problem of ``load`` on ``k`` in ``reading`` (pure; the statics solver only
+    ever sees the ski frame).
+
+    - ``"ski-frame"``: unchanged;
+    - ``"snow-normal"``: Fz cos(theta) normal to the base, boot couple Fz H sin(theta);
+    - ``"base-normal-depth"``: the foundation k / cos(theta) (d = depth / cos(theta); exact
+      for the rigid roll, the twist along the ski moves theta away from the binding's).
+
+    Parameters
+    ----------
+    load : StaticLoad
+        The load as given (a prescribed ``edge_angle`` theta for any reading but the default).
+        [N, N m, rad]
+    k : float
+        The snow's foundation stiffness as given. [N/m^3]
+    reading : LoadReading
+
+    Raises
+    ------
+    SpecError
+        ``load.reading``: a reading other than the default with a prescribed Mx.
+    """
+    reading.check_mx(load.Mx)
+    if reading.name == "snow-normal":
+        theta = load.edge_angle
+        return ReadLoad(reading, replace(load, Fz=load.Fz * math.cos(theta)), k,
+                        load.Fz * reading.boot_height * math.sin(theta))
+    if reading.name == "base-normal-depth":
+        return ReadLoad(reading, load, k / math.cos(load.edge_angle))
+    return ReadLoad(reading, load, k)
+
+
+@dataclass(frozen=True)
+class ReadSolution:
+    """A static solution of a load read other than in the ski frame: the solver's
+    :class:`skisim.statics.PressureSolution` (whose keys describe the solved ski-frame problem:
+    ``Fz_N`` normal to the base, ``k_N_m3`` of the solve, ``Mx_Nm`` about the base's centre
+    line) and the keys that say how the given load was read (:meth:`reading_keys`).
+
+    Parameters
+    ----------
+    solved : PressureSolution
+    read : ReadLoad
+    given_Fz : float
+        Fz as given, in the reading's frame. [N]
+    given_k : float
+        The snow's k as given. [N/m^3]
+    """
+
+    solved: object
+    read: ReadLoad
+    given_Fz: float
+    given_k: float
+
+    def reading_keys(self, Mx: float) -> dict:
+        """``load_reading``, ``Fz_given_N``, ``Fz_base_N``, ``k_given_N_m3``, ``k_solve_N_m3``,
+        ``Mx_base_Nm`` (= ``Mx``) and for "snow-normal" ``boot_height_m``, ``boot_couple_Nm``
+        and ``Mx_seed_equivalent_Nm`` (Mx less the boot couple). [N, N/m^3, N m, m]"""
+        read = self.read
+        out = {"load_reading": read.reading.name, "Fz_given_N": self.given_Fz,
+               "Fz_base_N": read.load.Fz, "k_given_N_m3": self.given_k,
+               "k_solve_N_m3": read.k, "Mx_base_Nm": Mx}
+        if read.reading.name == "snow-normal":
+            out.update(boot_height_m=read.reading.boot_height, boot_couple_Nm=read.boot_couple,
+                       Mx_seed_equivalent_Nm=Mx - read.boot_couple)
+        return out
+
+    def summary(self) -> dict:
+        """The solver's summary and :meth:`reading_keys` (a fresh dict each call)."""
+        out = self.solved.summary()
+        out.update(self.reading_keys(out["Mx_Nm"]))
+        return out
+
+    def to_dataset(self):
+        """The solver's Dataset with :meth:`reading_keys` in its ``attrs``."""
+        ds = self.solved.to_dataset()
+        ds.attrs.update(self.reading_keys(ds.attrs["Mx_Nm"]))
+        return ds
+
+
+def solve_read(ski, snow: Snow, load: StaticLoad, reading: LoadReading, solver=None):
+    """:func:`skisim.statics.solve` of ``load`` read as ``reading``: the solver's own
+    :class:`~skisim.statics.PressureSolution` for the default reading (bit-identical to a
+    plain solve), else a :class:`ReadSolution`.
+
+    Parameters
+    ----------
+    ski : Ski
+    snow : Snow
+        Its ``k`` is the foundation as given. [N/m^3]
+    load : StaticLoad
+        The load as given. [N, N m, rad]
+    reading : LoadReading
+    solver : PressureSolver or None
+    """
+    from skisim import statics
+
+    if reading.is_default:
+        return statics.solve(ski, snow, load, solver)
+    read = read_load(load, snow.k, reading)
+    solved = statics.solve(ski, replace(snow, k=read.k), read.load, solver)
+    return ReadSolution(solved, read, load.Fz, snow.k)
+
+
 def solution(cfg: Mapping):
     """The solved pressure case of a resolved config: an object with ``summary() -> dict`` and
-    ``to_dataset() -> xarray.Dataset``.
+    ``to_dataset() -> xarray.Dataset`` (:func:`solve_read` in the config's ``load.reading``).
 
     Parameters
     ----------
     cfg : dict
         A resolved ``pressure`` config (:func:`skisim.io.config.load_config`).
     """
-    from skisim import statics
-
-    specs = build_ski(cfg), build_snow(cfg), build_load(cfg), build_solver(cfg)
-    return statics.solve(*specs)
+    return solve_read(build_ski(cfg), build_snow(cfg), build_load(cfg),
+                      build_load_reading(cfg), build_solver(cfg))
 
 
 def run_pressure(cfg: Mapping, *, progress=None, dataset: bool = True):
@@ -62,7 +195,8 @@ def run_pressure(cfg: Mapping, *, progress=None, dataset: bool = True):
     Returns
     -------
     summary : dict
-        :data:`skisim.statics.SUMMARY_KEYS` as plain values.
+        :data:`skisim.statics.SUMMARY_KEYS` as plain values; with a ``load.reading`` other
+        than "ski-frame" also :meth:`ReadSolution.reading_keys`.
     dataset : xarray.Dataset or None
     """
     solved = solution(cfg)
@@ -144,10 +278,22 @@ def iter_pressure_batch(configs: Sequence[Mapping]) -> Iterator[tuple[int, objec
         loads, solvable = [], []
         for i in members:
             try:
-                loads.append(build_load(configs[i]))
-                solvable.append(i)
+                load, reading = build_load(configs[i]), build_load_reading(configs[i])
             except Exception as exc:  # noqa: BLE001 - a bad [load] fails only its case
                 yield i, exc, 0.0
+                continue
+            if reading.is_default:
+                loads.append(load)
+                solvable.append(i)
+                continue
+            # another reading changes the load or k with the angle: its own cold solve (the
+            # same as run_pressure's) on the group's specs
+            t0 = time.perf_counter()
+            try:
+                result = solve_read(ski, snow, load, reading, solver).summary()
+            except Exception as exc:  # noqa: BLE001 - a failed solve fails only its case
+                result = exc
+            yield i, result, time.perf_counter() - t0
         t0 = time.perf_counter()
         # cold starts: each result depends on its case alone (bit-identical to run_pressure),
         # so an interrupted and resumed study equals one run in one go

@@ -6,10 +6,13 @@ from . import _common
 
 #: Rows of the printed table: (summary key, label, factor, unit).
 _ROWS = (
+    ("load_reading", "load reading (load.reading)", None, ""),
     ("edge_angle_deg", "edge angle at the binding", 1.0, "deg"),
     ("Mx_Nm", "Mx", 1.0, "N m"),
+    ("Mx_seed_equivalent_Nm", "Mx less the boot-height couple", 1.0, "N m"),
     ("My_Nm", "My", 1.0, "N m"),
-    ("Fz_N", "Fz", 1.0, "N"),
+    ("Fz_given_N", "Fz as given", 1.0, "N"),
+    ("Fz_N", "Fz", 1.0, "N"),  # with another reading: normal to the base (the solve's)
     ("peak_pressure_Pa", "peak pressure", 1e-3, "kPa"),
     ("peak_xi_m", "peak at xi", 1.0, "m"),
     ("peak_eta_m", "peak at eta", 1e3, "mm"),
@@ -19,6 +22,7 @@ _ROWS = (
     ("max_penetration_m", "max penetration", 1e3, "mm"),
     ("carved_radius_m", "carved radius (projected edge)", 1.0, "m"),
     ("howe_radius_m", "Howe radius r_s cos(theta)", 1.0, "m"),
+    ("k_given_N_m3", "snow k as given", 1.0, "N/m^3"),
     ("k_N_m3", "snow k", 1.0, "N/m^3"),
     ("certified", "certified (equilibrium from the output fields)", None, ""),
     ("equilibrium_error", "largest relative equilibrium error", 1.0, ""),

@@ -8,6 +8,8 @@ from typing import ClassVar
 
 from pydantic import model_validator
 
+from skisim.specs import DEFAULT_LOAD_READING, LoadReading
+
 from .fields import ConfigSection, FieldProblem, Quantity
 from .sections import register_section, section_users
 from .ski_section import SkiSection, check_preset
@@ -56,6 +58,10 @@ class LoadSection(ConfigSection):
                          upper_open=True, hint="negative: the other edge") = None
     binding_xi: Quantity("length", nonnegative=True, hint="measured from the tail end") = None
     plate_length: Quantity("length", nonnegative=True, hint="0 = point load") = 0.30
+    # unset = "ski-frame" (left out of the resolved config, so today's configs keep their hash)
+    reading: str | None = None
+    boot_height: Quantity("length", nonnegative=True,
+                          hint="height above the base of a snow-normal Fz") = None
 
     @model_validator(mode="after")
     def _one_of_mx_edge_angle(self):
@@ -67,6 +73,15 @@ class LoadSection(ConfigSection):
                 + (" only)" if len(users) == 1 else ")"))
             raise FieldProblem("Mx", value,
                                "give exactly one of load.Mx and load.edge_angle" + used_by)
+        return self
+
+    @model_validator(mode="after")
+    def _valid_reading(self):
+        """The reading's checks are the spec's (its SpecError keeps the dotted field)."""
+        if self.reading is not None or self.boot_height is not None:
+            reading = LoadReading(DEFAULT_LOAD_READING if self.reading is None else self.reading,
+                                  0.0 if self.boot_height is None else self.boot_height)
+            reading.check_mx(self.Mx)
         return self
 
 

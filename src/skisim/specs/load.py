@@ -71,3 +71,77 @@ class StaticLoad:
             if not math.isfinite(v):
                 raise SpecError("load.binding_xi", v, "must be a finite number")
             object.__setattr__(self, "binding_xi", v)
+
+
+#: The readings of a static load that seed 000 leaves open (docs/theory/statics.md, "Seed 000's
+#: loads: the readings"); the first is the model's own and the default.
+LOAD_READINGS = ("ski-frame", "snow-normal", "base-normal-depth")
+DEFAULT_LOAD_READING = LOAD_READINGS[0]
+
+
+@dataclass(frozen=True)
+class LoadReading:
+    """In which frame a :class:`StaticLoad`'s Fz acts and along which direction the depth d of
+    p = k d is measured.
+
+    - ``"ski-frame"`` (the default, the statics' own frame): Fz normal to the running surface,
+      Mx about the base's centre line, d below the snow surface;
+    - ``"snow-normal"``: Fz is normal to the snow surface; the base carries Fz cos(theta) and
+      a resultant applied ``boot_height`` above the base adds Fz H sin(theta) to the moment
+      about the base's centre line;
+    - ``"base-normal-depth"``: d is measured along the base normal, d = depth / cos(theta):
+      the foundation of the solve is k / cos(theta).
+
+    Both other readings need the edge angle before the solve, so they are defined only with a
+    prescribed ``edge_angle`` (:meth:`check_load`).
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`LOAD_READINGS`.
+    boot_height : float
+        Height above the base of the point where a snow-normal Fz acts ("snow-normal" only;
+        0 = at the base, no couple). [m]
+    """
+
+    name: str = DEFAULT_LOAD_READING
+    boot_height: float = 0.0
+
+    def __post_init__(self):
+        if self.name not in LOAD_READINGS:
+            raise SpecError("load.reading", self.name,
+                            "must be one of " + ", ".join(f"'{r}'" for r in LOAD_READINGS))
+        height = float(self.boot_height)
+        if not math.isfinite(height):
+            raise SpecError("load.boot_height", height, "must be a finite number")
+        if height < 0:
+            raise SpecError("load.boot_height", height,
+                            "must not be negative (height of the boot above the base)")
+        if height > 0 and self.name != "snow-normal":
+            raise SpecError("load.boot_height", height,
+                            f"acts only in the 'snow-normal' reading (load.reading is "
+                            f"'{self.name}'): set load.reading = 'snow-normal' or drop "
+                            f"load.boot_height")
+        object.__setattr__(self, "boot_height", height)
+
+    @property
+    def is_default(self) -> bool:
+        """True for the model's own reading (the load goes to the solver as it is)."""
+        return self.name == DEFAULT_LOAD_READING
+
+    def check_mx(self, Mx: float | None) -> None:
+        """Raise a SpecError naming ``load.reading`` if a load with this ``Mx`` cannot be read
+        this way: the other readings transform the load with the edge angle, which a prescribed
+        Mx leaves unknown until the solve.
+
+        Parameters
+        ----------
+        Mx : float or None
+            The load's prescribed edging moment (None: the edge angle is prescribed). [N m]
+        """
+        if not self.is_default and Mx is not None:
+            raise SpecError("load.reading", self.name,
+                            "needs a prescribed edge angle: with load.Mx given the load normal "
+                            "to the base (or the foundation) would depend on the unknown angle; "
+                            "set load.edge_angle instead (the solve then gives Mx), or use "
+                            f"load.reading = '{DEFAULT_LOAD_READING}'")

@@ -15,24 +15,32 @@ loads: the readings"):
   cos(theta): the same problem as the ski-frame reading with k / cos(theta) (exact for the
   rigid roll; the elastic twist changes theta by less than a degree here).
 
-:func:`reading_at_seed_peak` finds, for a reading, the k at which the model's peak at 58 deg is
-250 kPa and the Mx that holds 58 deg there.
+They are the pressure case's ``[load] reading`` = "ski-frame", "snow-normal" and
+"base-normal-depth" (:class:`skisim.specs.LoadReading`); :func:`solve_reading` goes the same
+path as ``skisim pressure``. :func:`reading_at_seed_peak` finds, for a reading, the k at which
+the model's peak at 58 deg is 250 kPa and the Mx that holds 58 deg there.
 """
 
 from __future__ import annotations
 
 import math
 
+from ..specs import LOAD_READINGS
 from .published import SEED000
 
-__all__ = ["READINGS", "solve_reading", "reading_at_seed_peak"]
+__all__ = ["READINGS", "LOAD_READING_OF", "solve_reading", "reading_at_seed_peak"]
 
 READINGS = ("ski frame", "Fz normal to the snow", "d normal to the base")
+
+#: Each of :data:`READINGS` as the ``[load] reading`` that computes it
+#: (:class:`skisim.specs.LoadReading`).
+LOAD_READING_OF = dict(zip(READINGS, LOAD_READINGS, strict=True))
 
 
 def solve_reading(ski, k: float, reading: str, edge_angle: float | None = None,
                   Mx: float | None = None, boot_height: float = 0.0) -> dict:
-    """Seed 000's load (Fz = 2 kN, My = 20 N m) in one reading, on the foundation ``k``.
+    """Seed 000's load (Fz = 2 kN, My = 20 N m) in one reading, on the foundation ``k``: the
+    pressure case's own path (:func:`skisim.cases.pressure.solve_read`, ``[load] reading``).
 
     Parameters
     ----------
@@ -40,7 +48,7 @@ def solve_reading(ski, k: float, reading: str, edge_angle: float | None = None,
     k : float
         Foundation stiffness of p = k d in that reading. [N/m^3]
     reading : str
-        One of :data:`READINGS`.
+        One of :data:`READINGS` (or its ``[load] reading`` name, :data:`LOAD_READING_OF`).
     edge_angle : float or None
         Prescribed edge angle (then Mx is the answer). [rad]
     Mx : float or None
@@ -57,31 +65,29 @@ def solve_reading(ski, k: float, reading: str, edge_angle: float | None = None,
         ``Mx_Nm`` (the moment about the base's centre line that holds that angle),
         ``Mx_seed_equivalent_Nm`` (that moment less the boot-height couple: the Mx to compare
         with the seed's), ``peak_pressure_Pa``.
-    """
-    from ..specs import Snow, SpecError, StaticLoad
-    from ..statics import solve_pressure
 
-    if reading not in READINGS:
+    Raises
+    ------
+    SpecError
+        ``reading``: not a reading; ``load.reading``: another reading than the ski frame with
+        ``Mx``; ``load.boot_height``: negative, or given with another reading than the
+        snow-normal one.
+    """
+    from ..cases.pressure import solve_read
+    from ..specs import LoadReading, Snow, SpecError, StaticLoad
+
+    name = LOAD_READING_OF.get(reading, reading)
+    if name not in LOAD_READINGS:
         raise SpecError("reading", reading, "must be one of " + ", ".join(READINGS))
-    Fz, My = SEED000["Fz_N"], SEED000["My_Nm"]
-    if edge_angle is None:
-        if reading != "ski frame":
-            raise SpecError("reading", reading, "with Mx given only the ski-frame reading is "
-                            "defined here (the load would depend on the unknown angle)")
-        a = solve_pressure(ski, Snow(k=k), StaticLoad(Fz=Fz, My=My, Mx=Mx)).attrs
-        theta, couple = math.radians(a["edge_angle_deg"]), 0.0
-        Fz_base, k_model = Fz, k
-    else:
-        theta = edge_angle
-        Fz_base = Fz * math.cos(theta) if reading == "Fz normal to the snow" else Fz
-        k_model = k / math.cos(theta) if reading == "d normal to the base" else k
-        a = solve_pressure(ski, Snow(k=k_model),
-                           StaticLoad(Fz=Fz_base, My=My, edge_angle=theta)).attrs
-        couple = Fz * boot_height * math.sin(theta) if reading == "Fz normal to the snow" else 0.0
-    return {"reading": reading, "k": k, "Fz_base_N": Fz_base,
-            "edge_angle_deg": math.degrees(theta), "Mx_Nm": float(a["Mx_Nm"]),
-            "Mx_seed_equivalent_Nm": float(a["Mx_Nm"]) - couple,
-            "peak_pressure_Pa": float(a["peak_pressure_Pa"])}
+    load = StaticLoad(Fz=SEED000["Fz_N"], My=SEED000["My_Nm"], Mx=Mx, edge_angle=edge_angle)
+    solved = solve_read(ski, Snow(k=k), load, LoadReading(name, boot_height))
+    out = solved.summary()
+    Mx_solved = out["Mx_Nm"]
+    angle_deg = out["edge_angle_deg"] if edge_angle is None else math.degrees(edge_angle)
+    return {"reading": reading, "k": k, "Fz_base_N": out["Fz_N"], "edge_angle_deg": angle_deg,
+            "Mx_Nm": Mx_solved,
+            "Mx_seed_equivalent_Nm": out.get("Mx_seed_equivalent_Nm", Mx_solved),
+            "peak_pressure_Pa": out["peak_pressure_Pa"]}
 
 
 def reading_at_seed_peak(ski, reading: str, log10_k_range=(6.0, 9.0)) -> dict:
