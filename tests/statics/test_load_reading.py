@@ -251,3 +251,13 @@ def assert_one_line_error(capsys, source, overrides, words):
     assert len(lines) == 1 and lines[0].startswith("error: "), err
     for word in words:
         assert word in lines[0], (word, lines[0])
+
+
+def test_the_readings_example_is_seed000s_case_read_snow_normal():
+    example = load_config(EXAMPLES / "seed000_readings.toml", command="pressure")
+    assert example["load"]["reading"] == "snow-normal" and example["load"]["boot_height"] == 0.0
+    from_set = load_config(SEED000, ["load.reading=snow-normal"], command="pressure")
+    read, _ = run_pressure(example, dataset=False)
+    again, _ = run_pressure(from_set, dataset=False)
+    assert read["load_reading"] == "snow-normal"
+    assert all(read[k] == again[k] for k in again if k not in CLOCK)
