@@ -241,8 +241,8 @@ def test_another_reading_in_mx_mode_exits_2_naming_load_reading(capsys, tmp_path
                                                "prescribed edge angle", "load.edge_angle"])
 
 
-def assert_one_line_error(capsys, source, overrides, words):
-    argv = ["pressure", source]
+def assert_one_line_error(capsys, source, overrides, words, command="pressure"):
+    argv = [command, *(source if isinstance(source, list) else [source])]
     for item in overrides:
         argv += ["--set", item]
     status, out, err = cli(capsys, *argv)
@@ -261,3 +261,10 @@ def test_the_readings_example_is_seed000s_case_read_snow_normal():
     again, _ = run_pressure(from_set, dataset=False)
     assert read["load_reading"] == "snow-normal"
     assert all(read[k] == again[k] for k in again if k not in CLOCK)
+
+
+@pytest.mark.parametrize("command", ["carve", "compare"])
+def test_the_carving_curve_refuses_a_reading_it_would_ignore(capsys, command):
+    configs = [SEED000, SEED000] if command == "compare" else [SEED000]
+    assert_one_line_error(capsys, configs, ["load.reading=snow-normal"],
+                          ["load.reading = 'snow-normal'", "ski frame only"], command=command)
