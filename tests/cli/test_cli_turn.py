@@ -4,12 +4,13 @@ import json
 
 import pytest
 from cli.clihelpers import EXAMPLES
-from unit.test_cases import SLEDGE, SLEDGE_REL, assert_same
+from unit.test_cases import SLEDGE, SLEDGE_AS_RECORDED, SLEDGE_REL, assert_same
 
 
 def test_turn_json_is_the_case_summary_with_start_up_and_phases(cli):
     status, out, err = cli("turn", EXAMPLES / "seed001_sledge.toml", "--json",
-                           "--set", "scenario.duration=0.3")
+                           "--set", "scenario.duration=0.3",
+                           *(a for s in SLEDGE_AS_RECORDED for a in ("--set", s)))
     assert status == 0, err
     summary = json.loads(out)
     times = {"wall_time_s", "wall_per_simulated", "build_s", "settle_s", "run_s", "startup_s"}

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 import tomllib
 from pathlib import Path
 
@@ -11,6 +10,7 @@ import pytest
 
 import skisim.studies.runner as runner
 from skisim import cli
+from skisim.cases.examples import SEED001_CALIBRATED
 from skisim.specs import SpecError
 from skisim.studies.calibration import (
     default_values,
@@ -21,6 +21,8 @@ from skisim.studies.calibration import (
 )
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "calibration_seed001.toml"
+EXAMPLE_NARROW = EXAMPLE.parent / "calibration_seed001_narrow.toml"
+EXAMPLE_002 = EXAMPLE.parent / "calibration_seed002.toml"
 #: The slope at which the stand-in turn reproduces seed 001 exactly. [rad]
 TRUE_SLOPE = 0.2
 
@@ -43,7 +45,9 @@ def document():
 def test_example_parses_with_defaults_from_the_specs():
     calibration = parse_calibration(document())
     assert calibration.keys == ("slope.inclination", "sledge.track_width")
-    assert default_values(calibration) == [pytest.approx(math.radians(15.0)), 0.5]
+    # the defaults are the study's base config: the adopted seed 001 calibration
+    assert default_values(calibration) == [SEED001_CALIBRATED["slope.inclination"],
+                                           SEED001_CALIBRATED["sledge.track_width"]]
     points = [list(p) for p in calibration.candidates()]
     assert len(points) == 5
     for p in points:
@@ -84,19 +88,26 @@ def test_errors_by_point_on_the_runner(tmp_path):
     assert len(rows[1]["errors"]) == 9 and rows[1]["n_failed"] == 0
 
 
-def test_command_fits_one_half_and_predicts_the_other(tmp_path, monkeypatch, capsys):
+def calibrate_with(case_function, example, out, monkeypatch, capsys) -> dict:
+    """``skisim calibrate-model example --out out --json`` with every case run by
+    ``case_function`` in this process; its JSON result."""
     real = runner.run_study
 
     def stand_in(study, out_dir, **options):
-        options.update(case_function=fake_turn, workers=0)
+        options.update(case_function=case_function, workers=0)
         return real(study, out_dir, **options)
 
     monkeypatch.setattr(runner, "run_study", stand_in)
+    assert cli.main(["calibrate-model", str(example), "--out", str(out), "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_command_fits_one_half_and_predicts_the_other(tmp_path, monkeypatch, capsys):
     out = tmp_path / "cal"
-    assert cli.main(["calibrate-model", str(EXAMPLE), "--out", str(out), "--json"]) == 0
-    result = json.loads(capsys.readouterr().out)
+    result = calibrate_with(fake_turn, EXAMPLE, out, monkeypatch, capsys)
     calibration = parse_calibration(document())
-    slopes = [p[0] for p in calibration.candidates()] + [math.radians(15.0)]
+    default_slope = SEED001_CALIBRATED["slope.inclination"]
+    slopes = [p[0] for p in calibration.candidates()] + [default_slope]
     best = min(slopes, key=lambda s: abs(s - TRUE_SLOPE))
     chosen = result["chosen"]
     assert chosen["values"]["slope.inclination"] == pytest.approx(best)
@@ -106,10 +117,10 @@ def test_command_fits_one_half_and_predicts_the_other(tmp_path, monkeypatch, cap
     assert {e["condition"]["scenario.v0"] for e in chosen["predict"]["errors"]} == {5.0}
     assert chosen["predict"]["mean_abs_rel_error"] == pytest.approx(expected, rel=1e-9)
     defaults = result["defaults"]["predict"]["mean_abs_rel_error"]
-    assert defaults == pytest.approx(3.0 * abs(math.radians(15.0) - TRUE_SLOPE), rel=1e-9)
+    assert defaults == pytest.approx(3.0 * abs(default_slope - TRUE_SLOPE), rel=1e-9)
     assert result["better_than_defaults_on_holdout"] is bool(expected < defaults)
-    preset = tomllib.loads((out / "seed001-calibrated.toml").read_text())
-    assert preset["name"] == "seed001-calibrated"
+    preset = tomllib.loads((out / "seed001-wide.toml").read_text())
+    assert preset["name"] == "seed001-wide"
     assert preset["values"]["slope.inclination"] == pytest.approx(best)
     assert preset["provenance"]["metric"] == "turn_radius_m"
     assert preset["provenance"]["predict_mean_abs_rel_error"] == pytest.approx(expected)
@@ -132,22 +143,115 @@ def test_shipped_preset_has_its_provenance_and_valid_values():
     )
     from skisim.io.config import load_config
 
-    calibration = parse_calibration(document())
+    files = {"seed001-narrow": (EXAMPLE_NARROW, "seed001_sledge.toml", "builtin:seed001-table1"),
+             "seed002-calibrated": (EXAMPLE_002, "seed002_sequence.toml",
+                                    "builtin:seed002-table1")}
+    assert set(files) == set(CALIBRATED_PRESETS)
     for name in CALIBRATED_PRESETS:
+        source, case, study = files[name]
+        calibration = parse_calibration(tomllib.loads(source.read_text()))
         preset = calibrated_preset(name)
         assert preset["name"] == name == calibration.name
         for key, value in preset["values"].items():
             j = calibration.keys.index(key)
             assert calibration.lows[j] <= value <= calibration.highs[j]
         provenance = preset["provenance"]
-        assert provenance["study"] == "builtin:seed001-table1"
+        assert provenance["study"] == study
+        assert provenance["metric"] == calibration.metric
         assert provenance["fit_mean_abs_rel_error"] <= provenance[
             "defaults_fit_mean_abs_rel_error"]  # the chosen candidate is best on the fit half
         assert provenance["better_than_defaults_on_holdout"] is (
             provenance["predict_mean_abs_rel_error"]
             < provenance["defaults_predict_mean_abs_rel_error"])
-        config = load_config(EXAMPLE.parent / "seed001_sledge.toml",
-                             list(calibrated_overrides(name)), command="turn")
-        assert config["slope"]["inclination"] == preset["values"]["slope.inclination"]
+        config = load_config(EXAMPLE.parent / case, list(calibrated_overrides(name)),
+                             command="turn")
+        for key, value in preset["values"].items():
+            section, _, field = key.partition(".")
+            assert config[section][field] == value
     with pytest.raises(SpecError):
         calibrated_preset("nope")
+
+
+# --- seed 002: two metrics per case, the shear strength as the condition --------------------
+
+#: Air density at which the stand-in skier reproduces seed 002 exactly. [kg/m^3]
+TRUE_AIR_DENSITY = 1.0
+
+
+def fake_skier(command, config):
+    """Stand-in skier run: seed 002's r_1 times (1 + (rho - TRUE_AIR_DENSITY)) and its r_3 times
+    (1 - 2 (rho - TRUE_AIR_DENSITY)), so that both metrics pull on the same input."""
+    from skisim.studies.calibration import seed002_published_radius
+
+    condition = {"snow.shear_strength": config["snow"]["shear_strength"]}
+    offset = config["contact"]["air_density"] - TRUE_AIR_DENSITY
+    return {"turn_1_outer_radius_m":
+            seed002_published_radius("turn_1_outer_radius_m", condition) * (1.0 + offset),
+            "turn_3_outer_radius_m":
+            seed002_published_radius("turn_3_outer_radius_m", condition) * (1.0 - 2.0 * offset)}
+
+
+def test_seed002_reference_reads_the_stated_radii():
+    from skisim.studies.calibration import seed002_published_radius
+    from skisim.validation.published import SEED002, SEED002_SNOWS
+
+    for p_star, snow in SEED002_SNOWS.items():
+        condition = {"snow.shear_strength": p_star}
+        for metric in ("turn_1_outer_radius_m", "turn_1_mean_radius_m"):
+            assert seed002_published_radius(metric, condition) == SEED002["radius_first_m"][snow]
+        for metric in ("turn_3_outer_radius_m", "turn_3_mean_radius_m"):
+            assert seed002_published_radius(metric, condition) == SEED002["radius_third_m"][snow]
+    assert seed002_published_radius("turn_3_outer_radius_m",
+                                    {"snow.shear_strength": 36000.0}) == 15.8
+    for metric, condition in (("turn_2_outer_radius_m", {"snow.shear_strength": 30e3}),
+                              ("turn_radius_m", {"snow.shear_strength": 30e3}),
+                              ("turn_x_outer_radius_m", {"snow.shear_strength": 30e3}),
+                              ("turn_1_outer_radius_m", {"snow.shear_strength": 31e3}),
+                              ("turn_1_outer_radius_m", {})):
+        assert seed002_published_radius(metric, condition) is None
+
+
+@pytest.mark.parametrize("metric", ["", [], ["turn_1_outer_radius_m", ""],
+                                    ["turn_1_outer_radius_m", "turn_1_outer_radius_m"], 3])
+def test_bad_metric_lists_name_the_field(metric):
+    doc = tomllib.loads(EXAMPLE_002.read_text())
+    doc["metric"] = metric
+    with pytest.raises(SpecError) as info:
+        parse_calibration(doc)
+    assert info.value.field == "metric"
+
+
+def test_seed002_example_fits_two_metrics_on_one_snow(tmp_path, monkeypatch, capsys):
+    calibration = parse_calibration(tomllib.loads(EXAMPLE_002.read_text()))
+    assert calibration.metrics == ("turn_1_outer_radius_m", "turn_3_outer_radius_m")
+    from skisim.studies.seed002 import CALIBRATED
+
+    # the defaults are the study's base config (the adopted calibration), not the specs'
+    assert default_values(calibration) == [CALIBRATED[k] for k in calibration.keys]
+    points = [list(p) for p in calibration.candidates()]
+    study = half_study(calibration, calibration.fit, points, "fit")
+    # the built-in study's stiffness and program axes are replaced by the candidates
+    assert len(study.cases) == len(points)
+    assert {c["snow.shear_strength"] for c in study.cases} == {30e3}
+    out = tmp_path / "cal"
+    result = calibrate_with(fake_skier, EXAMPLE_002, out, monkeypatch, capsys)
+    candidates = [p[0] for p in points] + [CALIBRATED["contact.air_density"]]
+    best = min(candidates, key=lambda rho: abs(rho - TRUE_AIR_DENSITY))
+    chosen = result["chosen"]
+    assert chosen["values"]["contact.air_density"] == pytest.approx(best)
+    # fit: r_1 and r_3 on the medium snow, errors |d| and 2 |d|; mean 1.5 |d|
+    fit_errors = chosen["fit"]["errors"]
+    assert sorted(e["metric"] for e in fit_errors) == list(calibration.metrics)
+    assert chosen["fit"]["mean_abs_rel_error"] == pytest.approx(1.5 * abs(best - 1.0))
+    assert chosen["fit"]["max_abs_rel_error"] == pytest.approx(2.0 * abs(best - 1.0))
+    # held out: the other two snows, both metrics
+    assert sorted(e["condition"]["snow.shear_strength"] for e in chosen["predict"]["errors"]) \
+        == [25e3, 25e3, 36e3, 36e3]
+    assert chosen["predict"]["mean_abs_rel_error"] == pytest.approx(1.5 * abs(best - 1.0))
+    default_error = 1.5 * abs(CALIBRATED["contact.air_density"] - TRUE_AIR_DENSITY)
+    assert result["defaults"]["predict"]["mean_abs_rel_error"] == pytest.approx(default_error)
+    assert result["better_than_defaults_on_holdout"] is bool(1.5 * abs(best - 1.0) < default_error)
+    table = (out / "calibration.md").read_text()
+    assert "| fit | shear_strength=3e+04 | turn_3_outer_radius_m |" in table
+    preset = tomllib.loads((out / "seed002-calibrated.toml").read_text())
+    assert preset["provenance"]["metric"] == "turn_1_outer_radius_m, turn_3_outer_radius_m"

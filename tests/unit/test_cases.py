@@ -57,7 +57,12 @@ PRESSURE = {'edge_angle_deg': 57.99999999999993,
     'iterations': 5,
     'scaled_residual': 8.30403741399131e-12}
 
-#: examples/seed001_sledge.toml with scenario.duration = 0.3
+#: The seed 001 example's unstated inputs as they were when SLEDGE and SLEDGE_SOFT were
+#: recorded (before the hold-out calibration it carries now, docs/validation/calibration.md).
+SLEDGE_AS_RECORDED = ['slope.inclination="15 deg"', "sledge.track_width=0.5",
+                      "sledge.com_offset=-0.1"]
+
+#: examples/seed001_sledge.toml with scenario.duration = 0.3 and SLEDGE_AS_RECORDED
 SLEDGE = {'turn_fit_partial': True,    # 0.3 s: the fit covers less than the quarter circle
     'turn_radius_m': 5.5374259837979665,
     'turn_fit_rms_m': 0.00030702535735446844,
@@ -108,7 +113,7 @@ SLEDGE_SOFT = {'turn_radius_m': 5.099293593360291,
     'inner_lift_off_fraction': 0.0,
     'skidding_ratio': 0.5848473961137676}
 
-#: examples/seed002_sequence.toml with scenario.duration = 0.4
+#: examples/seed002_sequence.toml with scenario.duration = 0.4 and the generic skier defaults
 #: (complete turns only since the dynamics rework: the first turn, cut short at 0.4 s, is listed
 #: under incomplete_turns with no turn measure)
 SKIER = {'turns': [],
@@ -177,8 +182,8 @@ def test_pressure_case_skips_the_dataset_on_request():
 
 def test_sledge_case_gives_the_summary_of_before_and_reports_progress():
     calls = []
-    cfg = load_config(EXAMPLES / "seed001_sledge.toml", ["scenario.duration=0.3"],
-                      command="turn")
+    cfg = load_config(EXAMPLES / "seed001_sledge.toml",
+                      ["scenario.duration=0.3", *SLEDGE_AS_RECORDED], command="turn")
     summary, ds = api.run("turn", cfg, progress=lambda done, total: calls.append((done, total)))
     assert_same({k: v for k, v in summary.items() if k not in TIMES}, SLEDGE, rel=SLEDGE_REL)
     assert set(summary) == set(SLEDGE) | TIMES - {"solve_time_s", "startup_s"}
@@ -192,7 +197,8 @@ def test_sledge_case_gives_the_summary_of_before_and_reports_progress():
 
 def test_soft_ski_by_ski_EI_scale_gives_the_summary_of_before():
     cfg = load_config(EXAMPLES / "seed001_sledge.toml",
-                      ["scenario.duration=0.3", "ski.EI_scale=0.5"], command="turn")
+                      ["scenario.duration=0.3", "ski.EI_scale=0.5", *SLEDGE_AS_RECORDED],
+                      command="turn")
     summary, ds = api.run("turn", cfg)
     results = {k: v for k, v in summary.items() if k not in TIMES}
     assert_same(results, SLEDGE_SOFT, rel=SLEDGE_REL)
@@ -200,8 +206,11 @@ def test_soft_ski_by_ski_EI_scale_gives_the_summary_of_before():
 
 
 def test_skier_case_gives_the_summary_of_before():
-    cfg = load_config(EXAMPLES / "seed002_sequence.toml", ["scenario.duration=0.4"],
-                      command="turn")
+    # the example as it was when SKIER was recorded: the generic defaults, not the seed 002
+    # calibration it carries now (docs/validation/calibration.md)
+    cfg = load_config(EXAMPLES / "seed002_sequence.toml",
+                      ["scenario.duration=0.4", "contact.air_density=1.2",
+                       "skier.com_height=0.9", "program.change_duration=0.6"], command="turn")
     summary, _ds = api.run("turn", cfg)
     assert_same({k: v for k, v in summary.items() if k not in TIMES}, SKIER, rel=1e-12)
     assert_timed(summary)

@@ -25,13 +25,14 @@ from skisim.validation.seed000 import READINGS, reading_at_seed_peak, solve_read
 from skisim.validation.table import cell
 
 #: |error| [%] of each Table 1 radius today ((ski, theta [deg], v0 [m/s]) -> bound); issue 13's
-#: goal is 20 % for each and 8 % for their mean.
+#: goal is 20 % for each and 8 % for their mean. Measured with the seed 001 case's calibrated
+#: slope, track and CoM offset (docs/validation/calibration.md, "Seed 001, second batch").
 TABLE1_BOUND_PCT = {
-    ("soft", 15, 1): 5.0, ("soft", 15, 5): 102.0, ("real", 15, 1): 7.5, ("real", 15, 5): 20.0,
-    ("stiff", 15, 1): 21.5, ("stiff", 15, 5): 23.5, ("soft", 35, 1): 9.0, ("soft", 35, 5): 7.0,
-    ("real", 35, 1): 4.0, ("real", 35, 5): 3.0, ("stiff", 35, 1): 1.0, ("stiff", 35, 5): 0.5,
-    ("soft", 55, 1): 8.0, ("soft", 55, 5): 8.5, ("real", 55, 1): 10.0, ("real", 55, 5): 16.0,
-    ("stiff", 55, 1): 14.0, ("stiff", 55, 5): 1.0,
+    ("soft", 15, 1): 1.0, ("soft", 15, 5): 58.0, ("real", 15, 1): 7.0, ("real", 15, 5): 16.5,
+    ("stiff", 15, 1): 20.0, ("stiff", 15, 5): 24.5, ("soft", 35, 1): 8.0, ("soft", 35, 5): 1.5,
+    ("real", 35, 1): 2.0, ("real", 35, 5): 8.0, ("stiff", 35, 1): 2.5, ("stiff", 35, 5): 7.0,
+    ("soft", 55, 1): 6.5, ("soft", 55, 5): 4.0, ("real", 55, 1): 11.0, ("real", 55, 5): 13.0,
+    ("stiff", 55, 1): 15.0, ("stiff", 55, 5): 11.0,
 }
 
 
@@ -142,19 +143,19 @@ def test_seed001_table1_every_radius_within_todays_bound(cells):
 
 def test_seed001_table1_summary_within_todays_bounds(cells):
     s = summarise(cells)
-    assert s["seed001_table1_mean_abs_error_pct"] <= 14.5        # 14.18 % (goal 8 %)
-    by_angle = s["seed001_table1_mean_abs_error_by_angle_pct"]
-    assert by_angle["15 deg"] <= 30.0 and by_angle["35 deg"] <= 4.0 and by_angle["55 deg"] <= 9.5
-    assert s["seed001_table1_within_goal"] >= 15                  # of 18 within 20 %
+    assert s["seed001_table1_mean_abs_error_pct"] <= 12.0        # 11.74 % (goal 8 %)
+    by_angle = s["seed001_table1_mean_abs_error_by_angle_pct"]    # 20.8 / 4.5 / 9.8 %
+    assert by_angle["15 deg"] <= 21.0 and by_angle["35 deg"] <= 5.0 and by_angle["55 deg"] <= 10.0
+    assert s["seed001_table1_within_goal"] >= 16                  # of 18 within 20 %
     assert s["seed001_rankings_reproduced"] >= 2                  # of 6 (goal 5)
 
 
 def test_seed001_inner_ski_lift_off_is_not_reproduced_and_the_forces_say_why(cells):
     """Seed 001: at 15 deg, 5 m/s the inner ski lifted off with the real and the stiff ski.
-    The model's inner ski keeps 14-17 % of the normal force at its lowest (mean 160-178 N
-    against 571-588 N on the outer ski): the rigid frame's load transfer h a / (g t) with the
-    CoM 0.3 m high and a 0.5 m track (neither stated by the seed) stays below one half
-    (docs/validation/fidelity.md, 'Lift-off')."""
+    The model's inner ski keeps 16-24 % of the normal force at its lowest (mean 199-210 N
+    against 540-550 N on the outer ski): the rigid frame's load transfer h a / (g t) with the
+    CoM 0.3 m high and the calibrated 0.596 m track (neither stated by the seed) stays below one
+    half (docs/validation/fidelity.md, 'Lift-off')."""
     lift = _find(cells, "001", "inner ski", group="mechanism")
     assert len(lift) == 3
     soft = next(c for c in lift if c["case"].startswith("soft"))
@@ -162,7 +163,7 @@ def test_seed001_inner_ski_lift_off_is_not_reproduced_and_the_forces_say_why(cel
     for c in lift:
         assert c["model"] == "stays on the snow"
         share = float(c["note"].split("smallest share ")[1].split(" %")[0])
-        assert 10 <= share <= 20
+        assert 10 <= share <= 25
 
 
 def test_the_sledge_mass_is_stated_beside_the_seeds(cells):
@@ -176,33 +177,40 @@ def test_the_sledge_mass_is_stated_beside_the_seeds(cells):
 SNOWS = ("small", "medium", "large")
 
 
+# The seed 002 case carries the calibrated air density, CoM height and edge change since the
+# hold-out calibration (docs/validation/calibration.md); the bounds below were measured then.
+# Before it, with the generic 1.2 kg/m^3, 0.90 m, 0.6 s: r_1 -1.3 / -0.4 / -0.4 %, r_3 -10.1 /
+# -14.1 / -15.1 %, speed -6...-9 %, distance +1...+3 %, largest deviation 0.08-0.14 m.
+
 def test_seed002_first_and_third_turn_radii_within_todays_bounds(cells):
-    r1_bound = {"small": 1.5, "medium": 0.5, "large": 0.5}     # -1.3 / -0.4 / -0.4 %
-    r3_bound = {"small": 10.5, "medium": 14.5, "large": 15.5}  # -10.1 / -14.1 / -15.1 %
+    r1_bound = {"small": 1.0, "medium": 1.0, "large": 0.5}     # +0.6 / +0.8 / +0.1 %
+    r3_bound = {"small": 3.5, "medium": 7.5, "large": 12.5}    # +3.1 / -7.3 / -12.3 %
     for snow in SNOWS:
         case = f"measured ski, p* {snow}"
         assert abs(_one(cells, "002", "r_1", case)["error"]) <= r1_bound[snow]
         r3 = _one(cells, "002", "r_3", case)
-        assert r3["error"] < 0 and abs(r3["error"]) <= r3_bound[snow]
+        assert abs(r3["error"]) <= r3_bound[snow]
+    assert _one(cells, "002", "r_3", "measured ski, p* large")["error"] < 0   # still short
 
 
 def test_seed002_run_numbers(cells):
     for snow in SNOWS:
         case = f"measured ski, p* {snow}"
-        assert _one(cells, "002", "completed turns in 13 s", case)["agrees"]       # 4, 5, 5
-        assert abs(_one(cells, "002", "speed at 13 s", case)["error"]) <= 10.0      # -6...-9 %
-        assert abs(_one(cells, "002", "distance down the fall line", case)["error"]) <= 3.0
+        assert _one(cells, "002", "completed turns in 13 s", case)["agrees"]       # 3, 4, 5
+        assert abs(_one(cells, "002", "speed at 13 s", case)["error"]) <= 3.0       # +2.7...-2.1 %
+        assert abs(_one(cells, "002", "distance down the fall line", case)["error"]) <= 8.5
         assert _one(cells, "002", "peak edge penetration, smallest", case)["agrees"]
-        assert _one(cells, "002", "peak edge penetration, largest", case)["model"] <= 15.5
-        assert _one(cells, "002", "largest deviation from the circle", case)["model"] <= 0.145
+        assert _one(cells, "002", "peak edge penetration, largest", case)["model"] <= 14.0
+        assert _one(cells, "002", "largest deviation from the circle", case)["model"] <= 0.235
         assert _one(cells, "002", "demand over shear force after beta 120 deg", case)["agrees"]
 
 
 def test_seed002_stiffness_effects_have_the_seeds_sign(cells):
-    """Third turn, 20 % stiffer: seed -8/-5/-1 %, model -8.4/-3.6/-1.5 %; 20 % softer: seed
-    +8/+5/+1 %, model +3.8/+1.7/+1.5 %."""
-    stiffer_gap = {"small": 0.5, "medium": 1.5, "large": 0.6}   # |model - seed| [points]
-    softer_gap = {"small": 4.5, "medium": 3.5, "large": 0.6}
+    """Third turn, 20 % stiffer: seed -8/-5/-1 %, model -9.5/-4.6/-1.0 %; 20 % softer: seed
+    +8/+5/+1 %, model +6.0/+1.8/+2.4 % (the calibrated case; before it -8.4/-3.6/-1.5 and
+    +3.8/+1.7/+1.5 %)."""
+    stiffer_gap = {"small": 1.6, "medium": 0.5, "large": 0.1}   # |model - seed| [points]
+    softer_gap = {"small": 2.1, "medium": 3.2, "large": 1.4}
     for snow in SNOWS:
         stiffer = _one(cells, "002", "third-turn radius, 20 % stiffer",
                        f"EI and GJ x1.2, p* {snow}")
@@ -215,15 +223,15 @@ def test_seed002_stiffness_effects_have_the_seeds_sign(cells):
 
 def test_seed002_bending_and_edge_radii(cells):
     """Loaded / unloaded bending radius, first -> last turn: seed 25.6 -> 18.8 / 43.6 -> 33.6 m,
-    model 17.3 -> 14.1 / 22.1 -> 11.7 m (too bent: -25...-65 %); bent-edge radii seed 9.8 ->
-    8.9 / 11.0 -> 10.5 m, model 10.2 -> 9.4 / 10.9 -> 8.7 m."""
+    model 17.3 -> 16.4 / 22.1 -> 13.3 m (too bent: -13...-61 %); bent-edge radii seed 9.8 ->
+    8.9 / 11.0 -> 10.5 m, model 10.2 -> 10.0 / 10.9 -> 9.2 m (the calibrated case)."""
     def errors(quantity):
         return [abs(c["error"]) for c in _find(cells, "002", quantity, group="bending")]
 
     assert max(errors("bending radius, loaded ski")) <= 33.0
-    assert max(errors("bending radius, unloaded ski")) <= 66.0
-    assert max(errors("bent-edge radius, loaded ski")) <= 6.0
-    assert max(errors("bent-edge radius, unloaded ski")) <= 17.5
+    assert max(errors("bending radius, unloaded ski")) <= 61.0
+    assert max(errors("bent-edge radius, loaded ski")) <= 12.5
+    assert max(errors("bent-edge radius, unloaded ski")) <= 12.5
     largest = _one(cells, "002", "torsion twist, largest")
     assert largest["agrees"] and 0.8 <= largest["model"] <= 2.1
     assert _one(cells, "002", "torsion twist, smallest")["model"] >= 0.5

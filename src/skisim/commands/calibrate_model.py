@@ -79,14 +79,15 @@ def markdown(result: dict) -> str:
             continue
         lines += ["", f"## {title}: " + ", ".join(f"{k} = {v:.6g}"
                                                   for k, v in block["values"].items()), "",
-                  "| half | condition | model | reference | error |", "|---|---|---|---|---|"]
+                  "| half | condition | metric | model | reference | error |",
+                  "|---|---|---|---|---|---|"]
         for half in ("fit", "predict"):
             for e in block[half]["errors"]:
                 where = ", ".join(f"{k.split('.')[-1]}={v:.4g}" for k, v in
                                   e["condition"].items())
-                lines.append(f"| {half} | {where} | {e['model']:.2f} | {e['reference']:.2f} | "
-                             f"{_pct(e['rel_error'])} |")
-            lines.append(f"| {half} | mean abs | | | "
+                lines.append(f"| {half} | {where} | {e['metric']} | {e['model']:.2f} | "
+                             f"{e['reference']:.2f} | {_pct(e['rel_error'])} |")
+            lines.append(f"| {half} | mean abs | | | | "
                          f"{_pct(block[half]['mean_abs_rel_error'], '')} |")
     lines += ["", f"adopt as new defaults: {result['better_than_defaults_on_holdout']} "
                   "(only if the chosen values predict the held-out half better)"]

@@ -16,7 +16,7 @@ from importlib import resources
 from skisim.specs.ski import SpecError
 
 #: The packaged calibrated presets.
-CALIBRATED_PRESETS: tuple[str, ...] = ("seed001-calibrated",)
+CALIBRATED_PRESETS: tuple[str, ...] = ("seed001-narrow", "seed002-calibrated")
 
 
 def calibrated_preset(name: str) -> dict:

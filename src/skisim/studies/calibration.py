@@ -63,14 +63,50 @@ def seed001_published_radius(metric: str, conditions: dict) -> float | None:
     return row[column]
 
 
+#: Seed 002's published turns -> index in :data:`skisim.studies.seed002.PUBLISHED_RADII`.
+SEED002_TURN_COLUMNS = {1: 0, 3: 1}
+
+
+def seed002_published_radius(metric: str, conditions: dict) -> float | None:
+    """Seed 002's stated radius of the first or third turn at a shear strength, or None.
+
+    Parameters
+    ----------
+    metric : str
+        ``"turn_1_outer_radius_m"`` / ``"turn_3_outer_radius_m"`` (the outer ski's track, which
+        a mirrored run reproduces) or ``"turn_1_mean_radius_m"`` / ``"turn_3_mean_radius_m"``
+        (seed 002's right ski: the same ski in these left turns).
+    conditions : dict
+        ``snow.shear_strength`` p* [Pa] (25e3, 30e3 or 36e3).
+
+    Returns
+    -------
+    float or None
+        The published radius. [m]
+    """
+    from .seed002 import PUBLISHED_RADII
+
+    parts = metric.split("_")
+    if len(parts) != 5 or parts[0] != "turn" or "_".join(parts[2:]) not in (
+            "outer_radius_m", "mean_radius_m") or not parts[1].isdigit():
+        return None
+    column = SEED002_TURN_COLUMNS.get(int(parts[1]))
+    p_star = conditions.get("snow.shear_strength")
+    if column is None or p_star is None:
+        return None
+    row = next((r for p, r in PUBLISHED_RADII.items() if abs(p - float(p_star)) < 1e-6), None)
+    return None if row is None else row[column]
+
+
 # ---------------------------------------------------------------------------------------------
 # calibration with a hold-out
 
 def _spec_defaults() -> dict:
     from skisim.specs import ContactSettings, DynamicsSolver, Sledge, Slope, TurnScenario
+    from skisim.specs.skier import EdgeProgram, Skier
 
     return {"sledge": Sledge, "contact": ContactSettings, "dynamics": DynamicsSolver,
-            "slope": Slope, "scenario": TurnScenario}
+            "slope": Slope, "scenario": TurnScenario, "skier": Skier, "program": EdgeProgram}
 
 
 #: Config sections whose defaults the resolved config leaves out -> their spec class.
@@ -93,8 +129,10 @@ class Calibration:
         The study document whose cases make up the table (a built-in study or a study file).
     study_source : str
         Where the study came from.
-    metric : str
-        The metric compared with the reference (e.g. ``"turn_radius_m"``).
+    metrics : tuple of str
+        The metrics compared with the reference (e.g. ``("turn_radius_m",)``, or seed 002's
+        ``("turn_1_outer_radius_m", "turn_3_outer_radius_m")``); the errors of all of them at
+        every condition make up a half's error.
     reference : str
         ``"module:function"`` of the published values, ``f(metric, conditions)``.
     fit, predict : dict
@@ -116,7 +154,7 @@ class Calibration:
     name: str
     study: dict
     study_source: str
-    metric: str
+    metrics: tuple[str, ...]
     reference: str
     fit: dict
     predict: dict
@@ -130,6 +168,11 @@ class Calibration:
     seed: int
     include_defaults: bool
     description: str = ""
+
+    @property
+    def metric(self) -> str:
+        """The metrics as one label (``"a, b"``), for tables and provenance."""
+        return ", ".join(self.metrics)
 
     def candidates(self) -> np.ndarray:
         """The candidates drawn in the ranges, shape (n, n_inputs) [SI unit of each key]."""
@@ -194,9 +237,15 @@ def parse_calibration(document: dict, *, folder: Path | None = None) -> Calibrat
         origin = str(path.resolve())
         if isinstance(study.get("base"), str) and not Path(study["base"]).is_absolute():
             study["base"] = str((path.resolve().parent / study["base"]).resolve())
-    for key in ("metric", "reference"):
-        if not isinstance(document.get(key), str) or not document[key]:
-            raise SpecError(key, document.get(key), "must be a non-empty string")
+    if not isinstance(document.get("reference"), str) or not document["reference"]:
+        raise SpecError("reference", document.get("reference"), "must be a non-empty string")
+    metrics = document.get("metric")
+    metrics = [metrics] if isinstance(metrics, str) else metrics
+    if (not isinstance(metrics, list) or not metrics
+            or not all(isinstance(m, str) and m for m in metrics)
+            or len(set(metrics)) != len(metrics)):
+        raise SpecError("metric", document.get("metric"),
+                        "must be a non-empty string or a list of distinct ones")
     load_reference(document["reference"])
     fit = _axis_values("fit", document.get("fit"))
     predict = _axis_values("predict", document.get("predict"))
@@ -241,7 +290,7 @@ def parse_calibration(document: dict, *, folder: Path | None = None) -> Calibrat
         highs.append(high)
         logs.append(log)
         reasons.append(reason)
-    return Calibration(name=name, study=study, study_source=origin, metric=document["metric"],
+    return Calibration(name=name, study=study, study_source=origin, metrics=tuple(metrics),
                        reference=document["reference"], fit=fit, predict=predict,
                        keys=tuple(keys), lows=tuple(lows), highs=tuple(highs), logs=tuple(logs),
                        reasons=tuple(reasons), method=method, n=n, seed=seed,
@@ -289,22 +338,23 @@ def half_study(calibration: Calibration, half: dict, points: list[list[float]], 
 
 
 def errors_by_point(calibration: Calibration, ds, points: list[list[float]]) -> list[dict]:
-    """Relative error of the metric at every condition, per point, from a half's Dataset.
+    """Relative error of the metrics at every condition, per point, from a half's Dataset.
 
     Returns
     -------
     list of dict
-        Per point: ``values`` (the inputs), ``errors`` (a list of ``{condition, model,
-        reference, rel_error}``), ``mean_abs_rel_error`` and ``max_abs_rel_error`` [-] (inf
-        where a case failed or has no result), ``n_failed``.
+        Per point: ``values`` (the inputs), ``errors`` (a list of ``{condition, metric, model,
+        reference, rel_error}``, one per condition and metric with a published value),
+        ``mean_abs_rel_error`` and ``max_abs_rel_error`` [-] (inf where a case failed or has
+        no result), ``n_failed`` (failed cases that have a published value).
     """
     from .sensitivity import load_reference
 
     reference = load_reference(calibration.reference)
     conditions = [k for k in json.loads(ds.attrs["swept_keys"]) if k not in calibration.keys]
     status = np.asarray(ds["case_status"].values).astype(str)
-    metric = np.asarray(ds[calibration.metric].values, dtype=float) \
-        if calibration.metric in ds.variables else np.full(ds.sizes["case"], np.nan)
+    values = {m: np.asarray(ds[m].values, dtype=float) if m in ds.variables
+              else np.full(ds.sizes["case"], np.nan) for m in calibration.metrics}
     out = []
     for point in points:
         hit = np.ones(ds.sizes["case"], bool)
@@ -313,13 +363,14 @@ def errors_by_point(calibration: Calibration, ds, points: list[list[float]]) -> 
         errors, failed = [], 0
         for i in np.flatnonzero(hit):
             condition = {k: float(ds[k].values[i]) for k in conditions}
-            published = reference(calibration.metric, condition)
-            if published is None:
-                continue
-            model = float(metric[i]) if status[i] == "ok" else math.nan
-            failed += int(status[i] != "ok")
-            errors.append({"condition": condition, "model": model, "reference": published,
-                           "rel_error": model / published - 1.0})
+            published = {m: reference(m, condition) for m in calibration.metrics}
+            published = {m: r for m, r in published.items() if r is not None}
+            failed += int(bool(published) and status[i] != "ok")
+            for metric, reference_value in published.items():
+                model = float(values[metric][i]) if status[i] == "ok" else math.nan
+                errors.append({"condition": condition, "metric": metric, "model": model,
+                               "reference": reference_value,
+                               "rel_error": model / reference_value - 1.0})
         rel = np.array([e["rel_error"] for e in errors], float)
         bad = rel.size == 0 or not np.all(np.isfinite(rel))
         out.append({"values": dict(zip(calibration.keys, map(float, point), strict=True)),

@@ -15,6 +15,8 @@ import csv
 import math
 from pathlib import Path
 
+from skisim.cases.examples import SEED001_CALIBRATED
+
 __all__ = ["STUDY", "SLOPE_STUDY", "PUBLISHED", "BASE_CONFIG", "comparison_rows",
            "markdown_table", "postprocess"]
 
@@ -39,8 +41,10 @@ BASE_CONFIG = {
     "ski": {"preset": "carver170", "EI_scale": 1.0},
     "snow": {"preset": "seed001", "hardness": 1.0e7, "shear_strength": 3.0e4, "mu0": 0.07,
              "mu1": 0.0},
-    "slope": {"inclination": math.radians(15.0)},
-    "sledge": {"mass": 75.0, "drag_area": 0.0},
+    "slope": {"inclination": SEED001_CALIBRATED["slope.inclination"]},
+    "sledge": {"mass": 75.0, "drag_area": 0.0,
+               "track_width": SEED001_CALIBRATED["sledge.track_width"],
+               "com_offset": SEED001_CALIBRATED["sledge.com_offset"]},
     "scenario": {"model": "sledge", "edge_angle": math.radians(35.0), "v0": 1.0,
                  "start_angle": math.radians(39.0), "duration": 7.5},
 }

@@ -27,8 +27,20 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["STUDY", "BASE_CONFIG", "STIFFNESS_VARIANTS", "table_rows", "markdown_table",
-           "postprocess"]
+from skisim.cases.examples import SEED002_CALIBRATED
+
+__all__ = ["STUDY", "BASE_CONFIG", "CALIBRATED", "STIFFNESS_VARIANTS", "PUBLISHED_RADII",
+           "table_rows", "markdown_table", "postprocess"]
+
+#: Seed 002's stated mean turn radii, p* [Pa] -> (first turn, third turn) [m]: "The mean turn
+#: radius increased by 75% from 13.5-23.6 m, by 54% from 12.2-18.8 m, and by 34% from 11.7-15.8
+#: m for small, medium, and large shearing strengths of the snow", read as r_1 -> r_3 (its
+#: Table 1 lists the first three turns).
+PUBLISHED_RADII = {25e3: (13.5, 23.6), 30e3: (12.2, 18.8), 36e3: (11.7, 15.8)}
+
+#: The seed 002 case's calibrated unstated inputs
+#: (:data:`skisim.cases.examples.SEED002_CALIBRATED`).
+CALIBRATED = SEED002_CALIBRATED
 
 BASE_CONFIG = {
     "title": "seed 002 Table 1 case",
@@ -36,8 +48,11 @@ BASE_CONFIG = {
     "snow": {"hardness": 1.0e7, "shear_strength": 3.0e4, "mu0": 0.080, "mu1": 0.004},
     "slope": {"inclination": math.radians(15.0)},
     "scenario": {"model": "skier", "duration": 13.0, "v0": 6.0},
-    "skier": {"mass": 73.0, "drag_area": 0.6, "com_offset": 0.05},
-    "program": {"outer": math.radians(40.0), "inner": math.radians(32.0), "growth": 1.10},
+    "skier": {"mass": 73.0, "drag_area": 0.6, "com_offset": 0.05,
+              "com_height": CALIBRATED["skier.com_height"]},
+    "contact": {"air_density": CALIBRATED["contact.air_density"]},
+    "program": {"outer": math.radians(40.0), "inner": math.radians(32.0), "growth": 1.10,
+                "change_duration": CALIBRATED["program.change_duration"]},
 }
 
 #: (label, EI factor, GJ factor)

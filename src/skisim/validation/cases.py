@@ -27,9 +27,10 @@ TURN_MEASURES = ("mean_radius_m", "outer_radius_m", "max_deviation_m", "bending_
                  "edge_radius_loaded_m", "edge_radius_unloaded_m", "lateral_excess_end_N",
                  "mean_penetration_m", "t_end_s")
 
-#: Simulated time of the +-20 % stiffness runs [s]: three turns end by 8.6 s in all of them
-#: (the run is causal, so turns 1-3 are those of the 13 s run).
-STIFFNESS_DURATION_S = 9.5
+#: Simulated time of the +-20 % stiffness runs [s]: the third turn ends by 9.7 s in the
+#: reference runs (p* = 0.025 MPa, the slowest), later on the softer ski (the run is causal, so
+#: turns 1-3 are those of the 13 s run).
+STIFFNESS_DURATION_S = 11.0
 
 #: Simulated time of the mirrored (right turn first) run [s]: two complete turns.
 MIRROR_DURATION_S = 6.0

@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 from ..studies.seed001 import PUBLISHED as SEED001_TABLE1
+from ..studies.seed002 import PUBLISHED_RADII as SEED002_PUBLISHED_RADII
 
 __all__ = ["SEED000", "SEED001_TABLE1", "SEED001_SMALLEST", "SEED001_LIFT_OFF",
            "SEED001_SLEDGE_MASS_KG", "SEED002", "SEED002_SNOWS", "seed001_ranking"]
@@ -47,8 +48,8 @@ SEED002 = {
     "max_deviation_m": 0.13,
     # "increased ... from 13.5-23.6 m, ... 12.2-18.8 m, and ... 11.7-15.8 m" read as r1 -> r3
     # (Table 1 lists the first three turns)
-    "radius_first_m": {"small": 13.5, "medium": 12.2, "large": 11.7},
-    "radius_third_m": {"small": 23.6, "medium": 18.8, "large": 15.8},
+    "radius_first_m": {SEED002_SNOWS[p]: r[0] for p, r in SEED002_PUBLISHED_RADII.items()},
+    "radius_third_m": {SEED002_SNOWS[p]: r[1] for p, r in SEED002_PUBLISHED_RADII.items()},
     "lateral_excess_end_N": (100.0, 200.0),
     # medium snow, first -> last turn
     "bending_radius_loaded_m": (25.6, 18.8),
