@@ -324,6 +324,20 @@ def test_carving_curve_equals_skisim_carve_json(client, cli, tmp_path):
     assert without_times(result["curve"]) == without_times(json.loads(out))
 
 
+def test_carving_curve_refuses_a_load_reading_it_would_ignore(client, cli, tmp_path):
+    """A [load] reading in the form's TOML is refused next to the config, as `skisim carve`
+    refuses it (the curve reads its load in the ski frame only)."""
+    body = form()
+    body["config_toml"] = '[load]\nreading = "snow-normal"\n'
+    status, result = client.json("/api/carve", body)
+    assert status == 422 and "load.reading" in result["errors"]["config"]
+    path = tmp_path / "read.toml"
+    path.write_text('[ski]\npreset = "xt165"\n[snow]\npreset = "hard"\n[load]\nFz = 2000.0\n'
+                    'edge_angle_deg = 58\nreading = "snow-normal"\n')
+    code, _out, err = cli("carve", path, "--json")
+    assert code == 2 and "load.reading" in err
+
+
 def test_compare_view_numbers_equal_skisim_compare_json(client, cli, tmp_path):
     pressure = form()
     designs = [{"ski_preset": "xt165"},

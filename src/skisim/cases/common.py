@@ -22,7 +22,8 @@ if TYPE_CHECKING:
 # dataclasses, hashlib and pathlib are imported where they are used: importing skisim.api (this
 # module) stays cheap for commands that never build a ski.
 
-__all__ = ["build_load", "build_load_reading", "build_ski", "build_snow", "build_solver", "given",
+__all__ = ["build_load", "build_load_reading", "build_ski", "build_snow", "build_solver",
+           "carving_load_keys", "given",
            "CaseClock", "ski_cache_dir"]
 
 #: Keys of ``[load]`` that say how the load is read (-> LoadReading's fields), not the load.
@@ -255,6 +256,29 @@ def build_load_reading(cfg: Mapping):
 
     section = cfg.get("load") or {}
     return LoadReading(**{READING_KEYS[k]: section[k] for k in READING_KEYS if k in section})
+
+
+def carving_load_keys(cfg: Mapping) -> dict:
+    """Fz [N], My [N m], binding_xi [m], plate_length [m] of a config's ``[load]``, for a carving
+    curve (its Mx or edge_angle is not used; missing keys: the StaticLoad defaults).
+
+    Raises
+    ------
+    SpecError
+        ``load.reading``: a reading other than the ski frame (the curve sweeps the edge angle with
+        the load read in the ski frame; ignoring the reading would report another problem).
+    """
+    from skisim.specs import DEFAULT_LOAD_READING, SpecError, StaticLoad
+
+    default = StaticLoad(edge_angle=0.0)
+    load = dict(cfg.get("load") or {})
+    if load.get("reading", DEFAULT_LOAD_READING) != DEFAULT_LOAD_READING:
+        raise SpecError("load.reading", load["reading"],
+                        "the carving curve reads [load] in the ski frame only; drop "
+                        "load.reading here (skisim pressure reads it at one edge angle)")
+    return {"Fz": load.get("Fz", default.Fz), "My": load.get("My", default.My),
+            "binding_xi": load.get("binding_xi"),
+            "plate_length": load.get("plate_length", default.plate_length)}
 
 
 def build_solver(cfg: Mapping):

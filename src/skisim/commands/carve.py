@@ -33,20 +33,10 @@ def register(subparsers):
 
 
 def load_keys(cfg: dict) -> dict:
-    """Fz [N], My [N m], binding_xi [m], plate_length [m] of a config's ``[load]`` (its Mx or
-    edge_angle is not used; missing keys: the StaticLoad defaults). A ``load.reading`` other
-    than the ski frame is refused (SpecError): the curve reads its load in the ski frame."""
-    from skisim.specs import DEFAULT_LOAD_READING, SpecError, StaticLoad
+    """The carving curve's load of a config (:func:`skisim.cases.common.carving_load_keys`)."""
+    from skisim.cases.common import carving_load_keys
 
-    default = StaticLoad(edge_angle=0.0)
-    load = dict(cfg.get("load") or {})
-    if load.get("reading", DEFAULT_LOAD_READING) != DEFAULT_LOAD_READING:
-        raise SpecError("load.reading", load["reading"],
-                        "the carving curve reads [load] in the ski frame only; drop "
-                        "load.reading here (skisim pressure reads it at one edge angle)")
-    return {"Fz": load.get("Fz", default.Fz), "My": load.get("My", default.My),
-            "binding_xi": load.get("binding_xi"),
-            "plate_length": load.get("plate_length", default.plate_length)}
+    return carving_load_keys(cfg)
 
 
 def curve_from_config(cfg: dict, edge_angles_deg=None) -> dict:

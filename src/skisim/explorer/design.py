@@ -96,12 +96,16 @@ def carving_curve_of(cfg: Mapping) -> dict:
     """The carving curve (:func:`skisim.workbench.carve.carving_curve`, 5..80 deg) of a resolved
     pressure config: its ski, snow, solver and [load] Fz, My, binding_xi, plate_length."""
     from skisim import api
+    from skisim.cases.common import carving_load_keys
+    from skisim.specs import SpecError
     from skisim.workbench.carve import carving_curve
 
-    load = cfg["load"]
+    try:
+        load = carving_load_keys(cfg)
+    except SpecError as exc:         # a [load] reading in the form's TOML: say so next to it
+        raise FormError({"config": error_message(exc)}) from None
     return carving_curve(api.build_ski(cfg), api.build_snow(cfg), solver=api.build_solver(cfg),
-                         Fz=load["Fz"], My=load["My"], binding_xi=load.get("binding_xi"),
-                         plate_length=load["plate_length"])
+                         **load)
 
 
 def carve_result(form: Mapping) -> dict:
