@@ -265,6 +265,14 @@ def test_skisim_validate_writes_the_table_as_html_and_json(cells, validation_dir
     assert written["summary"]["seed001_table1_cells"] == 18
     page = (validation_dir / "validation.html").read_text()
     assert page.startswith("<!DOCTYPE html>") and "Seed 001" in page and "r_5" in page
+    # the unstated inputs the seed cases carry are stated beside the table, with their source
+    from skisim.cases.examples import SEED001_CALIBRATED, SEED002_CALIBRATED
+
+    inputs = written["case_inputs"]
+    assert printed["case_inputs"] == inputs
+    assert inputs["001"]["values"] == pytest.approx(SEED001_CALIBRATED)
+    assert inputs["002"]["values"] == pytest.approx(SEED002_CALIBRATED)
+    assert "Unstated inputs of the seed cases" in page and "contact.air_density = 0.915" in page
     assert LOCK_NAME not in {p.name for p in validation_dir.iterdir()}     # released
 
 

@@ -36,6 +36,7 @@ def register(subparsers):
 def run(args) -> int:
     from skisim.specs import SpecError
     from skisim.validation import run_validation, summarise, write_outputs
+    from skisim.validation.table import case_inputs
 
     if args.workers < 0:
         raise SpecError("--workers", args.workers, "must be >= 0")
@@ -50,7 +51,7 @@ def run(args) -> int:
     paths = write_outputs(cells, out)
     summary = summarise(cells)
     if args.json:
-        _common.emit_json({"summary": summary, "cells": cells,
+        _common.emit_json({"summary": summary, "case_inputs": case_inputs(), "cells": cells,
                            "files": {k: str(v) for k, v in paths.items()}})
         return 0
     _common.print_table(

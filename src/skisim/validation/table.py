@@ -38,7 +38,7 @@ from .published import (
 
 __all__ = ["SEED000_SOFT_K", "TABLE1_GOAL_PCT", "SEED002_RADIUS_GOAL_PCT", "cell",
            "seed000_cells", "seed001_cells", "seed002_cells", "run_studies", "run_validation",
-           "summarise", "to_html", "write_outputs"]
+           "summarise", "case_inputs", "to_html", "write_outputs"]
 
 #: The foundation stiffness at which the model's peak at 58 deg is the seed's 250 kPa on the
 #: default ski (xt165, current reading of the loads) [N/m^3]; docs/theory/statics.md.
@@ -388,8 +388,25 @@ def _fmt(value, digits: int = 3) -> str:
     return f"{value:.{digits}g}" if abs(value) < 1e4 else f"{value:.0f}"
 
 
-def to_html(cells: list[dict], summary: dict, title: str = "skisim validation") -> str:
-    """A self-contained HTML page: the headline numbers and one table per seed."""
+def case_inputs() -> dict:
+    """The unstated inputs the seed cases carry (their calibrated values, SI) and where they
+    come from: seed -> ``{"values": {dotted key: value}, "preset": name, "source": text}``."""
+    from ..cases.examples import SEED001_CALIBRATED, SEED002_CALIBRATED
+
+    source = ("hold-out calibration (skisim calibrate-model examples/{file}), adopted because it "
+              "predicts the held-out half better; docs/validation/calibration.md")
+    return {
+        "001": {"values": dict(SEED001_CALIBRATED), "preset": "seed001-narrow",
+                "source": source.format(file="calibration_seed001_narrow.toml")},
+        "002": {"values": dict(SEED002_CALIBRATED), "preset": "seed002-calibrated",
+                "source": source.format(file="calibration_seed002.toml")},
+    }
+
+
+def to_html(cells: list[dict], summary: dict, title: str = "skisim validation",
+            inputs: dict | None = None) -> str:
+    """A self-contained HTML page: the headline numbers, the seed cases' unstated inputs
+    (``inputs``, :func:`case_inputs`) and one table per seed."""
     esc = html.escape
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{esc(title)}</title>",
              "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;"
@@ -399,6 +416,13 @@ def to_html(cells: list[dict], summary: dict, title: str = "skisim validation") 
     for key, value in summary.items():
         parts.append(f"<li>{esc(key)}: {esc(json.dumps(value, default=str))}</li>")
     parts.append("</ul>")
+    if inputs:
+        parts.append("<h2>Unstated inputs of the seed cases (SI units)</h2><ul>")
+        for seed, block in inputs.items():
+            values = ", ".join(f"{k} = {v:.6g}" for k, v in block["values"].items())
+            parts.append(f"<li>seed {esc(seed)}: {esc(values)} (preset {esc(block['preset'])}: "
+                         f"{esc(block['source'])})</li>")
+        parts.append("</ul>")
     header = ("<tr><th>group</th><th>quantity</th><th>case</th><th>model</th><th>paper</th>"
               "<th>unit</th><th>error</th><th>agrees</th><th>note</th></tr>")
     for seed in sorted({c["seed"] for c in cells}):
@@ -426,9 +450,11 @@ def write_outputs(cells: list[dict], out_dir) -> dict:
 
     out = Path(out_dir)
     summary = summarise(cells)
-    document = {"skisim_version": __version__, "summary": summary, "cells": cells}
+    inputs = case_inputs()
+    document = {"skisim_version": __version__, "summary": summary, "case_inputs": inputs,
+                "cells": cells}
     paths = {"json": out / "validation.json", "html": out / "validation.html"}
     atomic_write_text(paths["json"], json.dumps(to_jsonable(document), indent=1,
                                                 allow_nan=False) + "\n")
-    atomic_write_text(paths["html"], to_html(cells, summary))
+    atomic_write_text(paths["html"], to_html(cells, summary, inputs=inputs))
     return paths
