@@ -124,7 +124,7 @@ class Calibration:
     Parameters
     ----------
     name : str
-        Name of the calibrated preset (e.g. ``"seed001-calibrated"``).
+        Name of the calibrated preset (e.g. ``"seed002-calibrated"``).
     study : dict
         The study document whose cases make up the table (a built-in study or a study file).
     study_source : str
