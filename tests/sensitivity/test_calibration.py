@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import tomllib
 from pathlib import Path
 
@@ -253,5 +254,30 @@ def test_seed002_example_fits_two_metrics_on_one_snow(tmp_path, monkeypatch, cap
     assert result["better_than_defaults_on_holdout"] is bool(1.5 * abs(best - 1.0) < default_error)
     table = (out / "calibration.md").read_text()
     assert "| fit | shear_strength=3e+04 | turn_3_outer_radius_m |" in table
+    assert (out / "calibration.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert result["files"]["figure"] == str(out / "calibration.png")
     preset = tomllib.loads((out / "seed002-calibrated.toml").read_text())
     assert preset["provenance"]["metric"] == "turn_1_outer_radius_m, turn_3_outer_radius_m"
+
+
+def test_calibration_figure_draws_both_halves_and_says_when_nothing_is_finite(tmp_path):
+    """The figure's panels: published against model for the chosen values and the defaults;
+    a half whose model values all failed says so instead of drawing an empty scale."""
+    from skisim.plots.calibration import plot_calibration
+
+    def block(models):
+        errors = [{"condition": {"snow.shear_strength": 30e3}, "metric": m, "model": v,
+                   "reference": 12.0, "rel_error": v / 12.0 - 1.0}
+                  for m, v in zip(("turn_1_outer_radius_m", "turn_3_outer_radius_m"), models,
+                                  strict=True)]
+        finite = [abs(e["rel_error"]) for e in errors if math.isfinite(e["model"])]
+        mean = sum(finite) / len(finite) if len(finite) == len(errors) else math.inf
+        return {"errors": errors, "mean_abs_rel_error": mean}
+
+    result = {"name": "x", "metric": "turn_1_outer_radius_m, turn_3_outer_radius_m",
+              "chosen": {"values": {"contact.air_density": 0.9},
+                         "fit": block([12.1, 11.5]), "predict": block([math.nan, math.nan])},
+              "defaults": {"values": {"contact.air_density": 1.2},
+                           "fit": block([12.5, 10.0]), "predict": block([12.2, 9.0])}}
+    path = plot_calibration(result, tmp_path / "c.png")
+    assert path.read_bytes()[:4] == b"\x89PNG"

@@ -34,8 +34,9 @@ def register(subparsers):
                     "half, the published reference, and the shared inputs with their ranges. "
                     "Runs the candidates on the fit half, chooses the best, runs it (and the "
                     "defaults) on the held-out half unchanged, and reports the fit and the "
-                    "prediction errors separately. Writes calibration.json, calibration.md and "
-                    "<name>.toml (the calibrated values with their provenance) into --out. Every "
+                    "prediction errors separately. Writes calibration.json, calibration.md, "
+                    "calibration.png (model against published, both halves) and <name>.toml "
+                    "(the calibrated values with their provenance) into --out. Every "
                     "case goes through the study runner (cases in --out/fit and --out/predict): "
                     "running it again resumes.")
     parser.add_argument("calibration", metavar="FILE", help="calibration file (TOML)")
@@ -204,6 +205,9 @@ def run(args) -> int:
                                                 allow_nan=False))
     atomic_write_text(files["markdown"], markdown(result))
     atomic_write_text(files["preset"], preset_toml(result))
+    from skisim.plots.calibration import plot_calibration
+
+    files["figure"] = plot_calibration(result, out / "calibration.png")
     if args.json:
         _common.emit_json({**result, "files": {k: str(v) for k, v in files.items()}})
         return 0

@@ -20,13 +20,16 @@ MAX_PANELS = 9
 
 
 def _condition_label(condition: dict) -> str:
+    from skisim.studies.results import config_units
+
     parts = []
     for key, value in condition.items():
         short = key.split(".")[-1]
+        unit = config_units(key)
         if isinstance(value, float) and ("angle" in key or "inclination" in key):
             parts.append(f"{short} {math.degrees(value):.0f} deg")
         elif isinstance(value, float):
-            parts.append(f"{short} {value:g}")
+            parts.append(f"{short} {value:g}" + (f" {unit}" if unit not in ("", "1") else ""))
         else:
             parts.append(f"{short} {value}")
     return ", ".join(parts) or "base"

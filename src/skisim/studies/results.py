@@ -36,7 +36,11 @@ CONFIG_UNITS = {
     "scenario.edge_angle": "rad", "scenario.v0": "m/s", "scenario.start_angle": "rad",
     "scenario.duration": "s", "scenario.stiffness_scale": "1",
     "ski.stiffness_scale": "1", "ski.EI_scale": "1", "ski.GJ_scale": "1",
-    "sledge.mass": "kg", "sledge.drag_area": "m^2",
+    "sledge.mass": "kg", "sledge.drag_area": "m^2", "sledge.track_width": "m",
+    "sledge.com_height": "m", "sledge.com_offset": "m", "load.boot_height": "m",
+    "contact.air_density": "kg/m^3", "contact.normal_damping": "s/m",
+    "contact.shear_regularisation_velocity": "m/s", "skier.com_height": "m",
+    "skier.stance_width": "m", "program.change_duration": "s", "program.change_beta": "rad",
 }
 
 
