@@ -97,6 +97,10 @@ def test_track_and_stiffness_figures_name_the_case(tmp_path):
     fig = plot_track(ds, summary)
     _all_axes_labelled_with_units(fig)
     assert "edge angle 35 deg" in fig.axes[0].get_title()
+    assert "slope" not in fig.axes[0].get_title()          # a run without the attribute
+    ds.attrs["slope_inclination_rad"] = np.radians(14.68)
+    assert "markers every 1 s, slope 14.7 deg)" in plot_track(ds, summary).axes[0].get_title()
+    assert plot_force_maps(ds)._suptitle.get_text().endswith(", slope 14.7 deg")
     fig = plot_stiffness(ds)
     _all_axes_labelled_with_units(fig)
     assert plot_track(ds, summary, tmp_path / "t.png").stat().st_size > 10_000

@@ -49,11 +49,18 @@ def plot_track(ds, summary: dict, path=None):
     ax.invert_yaxis()
     ax.set_aspect("equal", adjustable="datalim")
     title = case_title(ds.attrs, CASE_FIELDS)
-    ax.set_title(f"Track ({ds.attrs.get('status', '')}, markers every 1 s)\n{title}",
+    on_slope = "".join(f", {t}" for t in _slope_text(ds))
+    ax.set_title(f"Track ({ds.attrs.get('status', '')}, markers every 1 s{on_slope})\n{title}",
                  fontsize=8)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return finish(fig, path, dpi=130)
+
+
+def _slope_text(ds) -> tuple[str, ...]:
+    """``("slope 14.7 deg",)`` from the run's attrs, or ``()`` where it has no slope."""
+    slope = ds.attrs.get("slope_inclination_rad")
+    return () if slope is None else (f"slope {np.degrees(float(slope)):.1f} deg",)
 
 
 #: What the title of a sledge figure names: (attrs key, template, factor).
@@ -105,7 +112,7 @@ def plot_force_maps(ds, path=None):
         ax.set_xlabel("time [s]")
     axes[0, 1].set_title("lateral (white: shear limit p* e reached)", fontsize=9)
     axes[0, 0].set_title("normal to the snow surface (tip at top)", fontsize=9)
-    fig.suptitle(case_title(ds.attrs, CASE_FIELDS), fontsize=10)
+    fig.suptitle(case_title(ds.attrs, CASE_FIELDS, _slope_text(ds)), fontsize=10)
     fig.tight_layout()
     return finish(fig, path, dpi=130)
 
