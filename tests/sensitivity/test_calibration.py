@@ -225,7 +225,7 @@ def test_bad_metric_lists_name_the_field(metric):
 def test_seed002_example_fits_two_metrics_on_one_snow(tmp_path, monkeypatch, capsys):
     calibration = parse_calibration(tomllib.loads(EXAMPLE_002.read_text()))
     assert calibration.metrics == ("turn_1_outer_radius_m", "turn_3_outer_radius_m")
-    from skisim.studies.seed002 import CALIBRATED
+    from skisim.cases.examples import SEED002_CALIBRATED as CALIBRATED
 
     # the defaults are the study's base config (the adopted calibration), not the specs'
     assert default_values(calibration) == [CALIBRATED[k] for k in calibration.keys]

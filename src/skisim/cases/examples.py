@@ -40,7 +40,7 @@ SEED001_TURN_CONFIG = {
     "ski": {"preset": "carver170", "EI_scale": 1.0},
     "snow": {"preset": "seed001", "hardness": "0.01 N/mm^3", "shear_strength": "0.030 MPa",
              "mu0": 0.07, "mu1": 0.0},
-    "slope": {"inclination": "14.68 deg"},
+    "slope": {"inclination": "14.68 deg"},  # as examples/seed001_sledge.toml writes it
     "sledge": {"mass": "75 kg", "drag_area": 0.0,
                "track_width": SEED001_CALIBRATED["sledge.track_width"],
                "com_offset": SEED001_CALIBRATED["sledge.com_offset"]},
@@ -49,7 +49,6 @@ SEED001_TURN_CONFIG = {
 }
 
 
-#: Seed 002's reference run: the skier on the XT ski, medium shear strength, 13 s.
 #: The seed 002 case's unstated inputs, calibrated with a hold-out (``skisim calibrate-model
 #: examples/calibration_seed002.toml``: fitted to r_1, r_3 at p* = 0.030 MPa, better than the
 #: model's generic defaults 1.2 kg/m^3, 0.90 m, 0.6 s on the held-out 0.025 / 0.036 MPa;
@@ -58,6 +57,7 @@ SEED001_TURN_CONFIG = {
 SEED002_CALIBRATED = {"contact.air_density": 0.915, "skier.com_height": 0.943,
                       "program.change_duration": 0.77}
 
+#: Seed 002's reference run: the skier on the XT ski, medium shear strength, 13 s.
 SEED002_SEQUENCE_CONFIG = {
     "title": "seed 002 reference run (XT ski, medium shear strength)",
     "ski": {"preset": "xt165"},

@@ -32,22 +32,16 @@ def register(subparsers):
     return parser
 
 
-def load_keys(cfg: dict) -> dict:
-    """The carving curve's load of a config (:func:`skisim.cases.common.carving_load_keys`)."""
-    from skisim.cases.common import carving_load_keys
-
-    return carving_load_keys(cfg)
-
-
 def curve_from_config(cfg: dict, edge_angles_deg=None) -> dict:
     """The carving curve of a resolved config (``api.build_ski``/``build_snow``/``build_solver``
     are the calls the integrator may switch)."""
     from skisim import api
+    from skisim.cases.common import carving_load_keys
     from skisim.workbench.carve import carving_curve
 
     return carving_curve(api.build_ski(cfg), api.build_snow(cfg),
                          edge_angles_deg=edge_angles_deg, solver=api.build_solver(cfg),
-                         **load_keys(cfg))
+                         **carving_load_keys(cfg))
 
 
 def print_curve(curve: dict, title: str, stream=None) -> None:

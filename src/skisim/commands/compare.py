@@ -77,18 +77,18 @@ def _design(path, overrides, planform_csv=None, camber_csv=None):
     """Ski, bench geometry, snow, solver and load keys of one config (the ``api.build_*`` calls
     the integrator may switch are in commands.bench.ski_and_geometry and here)."""
     from skisim import api
+    from skisim.cases.common import carving_load_keys
     from skisim.io.config import load_config
     from skisim.workbench import bench_geometry
 
     from .bench import ski_and_geometry
-    from .carve import load_keys
 
     cfg = load_config(path, overrides, command="compare")
     ski, geometry = ski_and_geometry(cfg)
     if planform_csv is not None or camber_csv is not None:
         ski = _apply_profiles(ski, planform_csv, camber_csv)
         geometry = bench_geometry(ski, cfg.get("bench"))
-    return ski, geometry, api.build_snow(cfg), api.build_solver(cfg), load_keys(cfg)
+    return ski, geometry, api.build_snow(cfg), api.build_solver(cfg), carving_load_keys(cfg)
 
 
 def _names(skis, paths) -> list[str]:

@@ -93,7 +93,7 @@ class LoadReading:
       the foundation of the solve is k / cos(theta).
 
     Both other readings need the edge angle before the solve, so they are defined only with a
-    prescribed ``edge_angle`` (:meth:`check_load`).
+    prescribed ``edge_angle`` (:meth:`check_mx`).
 
     Parameters
     ----------

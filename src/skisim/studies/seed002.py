@@ -29,7 +29,7 @@ import numpy as np
 
 from skisim.cases.examples import SEED002_CALIBRATED
 
-__all__ = ["STUDY", "BASE_CONFIG", "CALIBRATED", "STIFFNESS_VARIANTS", "PUBLISHED_RADII",
+__all__ = ["STUDY", "BASE_CONFIG", "STIFFNESS_VARIANTS", "PUBLISHED_RADII",
            "table_rows", "markdown_table", "postprocess"]
 
 #: Seed 002's stated mean turn radii, p* [Pa] -> (first turn, third turn) [m]: "The mean turn
@@ -38,10 +38,6 @@ __all__ = ["STUDY", "BASE_CONFIG", "CALIBRATED", "STIFFNESS_VARIANTS", "PUBLISHE
 #: Table 1 lists the first three turns).
 PUBLISHED_RADII = {25e3: (13.5, 23.6), 30e3: (12.2, 18.8), 36e3: (11.7, 15.8)}
 
-#: The seed 002 case's calibrated unstated inputs
-#: (:data:`skisim.cases.examples.SEED002_CALIBRATED`).
-CALIBRATED = SEED002_CALIBRATED
-
 BASE_CONFIG = {
     "title": "seed 002 Table 1 case",
     "ski": {"preset": "xt165", "EI_scale": 1.0, "GJ_scale": 1.0},
@@ -49,10 +45,10 @@ BASE_CONFIG = {
     "slope": {"inclination": math.radians(15.0)},
     "scenario": {"model": "skier", "duration": 13.0, "v0": 6.0},
     "skier": {"mass": 73.0, "drag_area": 0.6, "com_offset": 0.05,
-              "com_height": CALIBRATED["skier.com_height"]},
-    "contact": {"air_density": CALIBRATED["contact.air_density"]},
+              "com_height": SEED002_CALIBRATED["skier.com_height"]},
+    "contact": {"air_density": SEED002_CALIBRATED["contact.air_density"]},
     "program": {"outer": math.radians(40.0), "inner": math.radians(32.0), "growth": 1.10,
-                "change_duration": CALIBRATED["program.change_duration"]},
+                "change_duration": SEED002_CALIBRATED["program.change_duration"]},
 }
 
 #: (label, EI factor, GJ factor)
