@@ -25,7 +25,7 @@ from .planner import RacingLine
 __all__ = ["balance_lean", "howe_edge_angle", "steering_curvature",
            "angulated_targets", "lean_acceleration_edge", "leg_length", "mean_leg_length",
            "servo_torque", "racer_command", "reference_step", "edge_change_time",
-           "fastest_edge_change_time", "movement",
+           "fastest_edge_change_time", "rhythm_demand", "movement",
            "leg_offset", "N_COMMAND", "CMD_NAMES"]
 
 #: Outputs of :func:`racer_command` (indices into its array).
@@ -444,6 +444,57 @@ def fastest_edge_change_time(lean: float, speed: float, control: RacerControl,
     if not sol.t_events[0].size:
         return math.inf
     return 2.0 * float(sol.t_events[0][0])
+
+
+def rhythm_demand(gate_distance: float, offset: float, speed: float, control: RacerControl,
+                  inclination: float, clearance: float = 0.0,
+                  skier: Skier | None = None) -> dict:
+    """What a rhythmic slalom asks of the racer's body at a steady ``speed``
+    (``docs/theory/skier.md``, "What a rhythmic course asks of the body").
+
+    The CoM runs the sinusoid y = Y cos(pi x / D) through the gates, D = sqrt(d^2 - w^2) the
+    fall-line step between poles ``gate_distance`` d apart with the lateral ``offset`` w. At
+    each apex (heading down the fall line, so no gravity across the path) the body leans by
+    the balance of the path's curvature Y pi^2 / D^2, tan(lambda) = v^2 Y pi^2 / (D^2 g_n),
+    and its feet run L(lambda) sin(lambda) outside the CoM (the racer's legs,
+    :func:`mean_leg_length`), just past the pole: Y = w / 2 + ``clearance`` - L sin(lambda),
+    solved for lambda by bisection. The half period is the half wave's length over v, the
+    arc length (2 D / pi) sqrt(1 + k^2) E(k^2 / (1 + k^2)), k = pi Y / D.
+
+    Returns ``lean`` [rad] at the apex, ``com_amplitude`` Y [m], ``step`` D [m] and
+    ``half_period`` [s], pole to pole; set it against the body's fastest roll-over from that
+    lean at that speed, :func:`fastest_edge_change_time`. A sinusoid is a choice, not the
+    only path: arcs joined at the inflexion need 8 / pi^2 of its apex curvature but an
+    instant edge change."""
+    from scipy.special import ellipe
+
+    skier = Skier() if skier is None else skier
+    d, w, v = float(gate_distance), float(offset), float(speed)
+    if not (d > w >= 0.0 and v > 0.0):
+        raise ValueError("rhythm_demand needs gate_distance > offset >= 0 and speed > 0")
+    D = math.sqrt(d * d - w * w)
+    g_n = GRAVITY * math.cos(inclination)
+
+    def amplitude(lean):
+        legs = mean_leg_length(lean, skier.com_height, skier.max_leg_factor,
+                               control.transition_height, control.max_leg_length)
+        return 0.5 * w + clearance - legs * math.sin(lean)
+
+    def residual(lean):
+        return math.tan(lean) - v * v * amplitude(lean) * math.pi ** 2 / (D * D * g_n)
+
+    lo, hi = 0.0, math.radians(89.0)
+    if residual(lo) >= 0.0:         # the feet pass the pole on a straight run
+        lean = 0.0
+    else:
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if residual(mid) < 0.0 else (lo, mid)
+        lean = 0.5 * (lo + hi)
+    Y = max(amplitude(lean), 0.0)
+    k2 = (math.pi * Y / D) ** 2
+    length = 2.0 * D / math.pi * math.sqrt(1.0 + k2) * float(ellipe(k2 / (1.0 + k2)))
+    return {"lean": lean, "com_amplitude": Y, "step": D, "half_period": length / v}
 
 
 def _wrap(a: float) -> float:
