@@ -48,7 +48,9 @@ def plan(label: str, path: str, count: int | None) -> None:
             r = tomllib.load(f)["course"]["rhythm"]
         last = rhythmic_gates(r["gate_distance"], r["offset"], count)[-1].x
         overrides = [f"course.rhythm.count={count}", f"course.finish_x={last + 10.0}"]
-    specs = course_specs(load_config(path, overrides, command="course"))
+    cfg = load_config(path, overrides, command="course")
+    cfg.pop("racer", None)      # the default controller (the 13 m example sets its own gains)
+    specs = course_specs(cfg)
     course, control, slope = specs["course"], specs["control"], specs["slope"]
     args = (course, control, slope, specs["skier"], specs["ski"], specs["snow"],
             specs["contact"])

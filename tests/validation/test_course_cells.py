@@ -58,7 +58,10 @@ def test_no_turn_after_the_first_is_a_failed_cell_without_a_value():
 
 
 def test_the_study_runs_both_shipped_courses():
-    from skisim.studies.spec import load_study
+    import skisim.io.course_config  # noqa: F401
+    from skisim.cases.course import course_specs
+    from skisim.io.config import load_config
+    from skisim.studies.spec import load_study, resolve_cases
 
     study = load_study(copy.deepcopy(COURSE_STUDY))
     assert [c["course.rhythm.gate_distance"] for c in study.cases] == sorted(COURSE_CONFIGS)
@@ -66,6 +69,14 @@ def test_the_study_runs_both_shipped_courses():
         own = COURSE_CONFIGS[case["course.rhythm.gate_distance"]]["course"]
         assert case["course.finish_x"] == own["finish_x"]
         assert case["course.rhythm.offset"] == own["rhythm"]["offset"]
+    # every case, resolved as the study runs it, is its shipped course, the controller's
+    # gains included (the 13 m course's own, the 10 m course's defaults), bit for bit
+    resolved = resolve_cases(study)
+    for case, config in zip(study.cases, resolved, strict=True):
+        own = copy.deepcopy(COURSE_CONFIGS[case["course.rhythm.gate_distance"]])
+        a, b = course_specs(config), course_specs(load_config(own, command="course"))
+        assert a["control"] == b["control"] and a["course"] == b["course"]
+    assert resolved[1]["racer"]["max_roll_acceleration"] == 45.0
 
 
 @pytest.mark.slow
@@ -127,3 +138,29 @@ def test_the_study_datasets_cells_are_the_cases_records(tmp_path):
                 assert math.isnan(a["model"])
             else:
                 assert a["model"] == pytest.approx(b["model"], rel=1e-9)
+
+
+@pytest.mark.slow
+def test_the_13_m_course_is_finished_within_the_fields_band():
+    """The shipped 13 m course (its own controller gains): finished, every gate, and the
+    means over the turns after the first inside Reid et al.'s mean +- 2 SD; the turns are
+    the summary's, each checked against its own bounds."""
+    import skisim.io.course_config  # noqa: F401
+    from skisim.cases.course import run_course
+    from skisim.io.config import load_config
+
+    summary, _ = run_course(load_config(copy.deepcopy(COURSE_CONFIGS[13.0]), command="course"))
+    assert summary["status"] == "finished" and summary["gates_passed"] == 10
+    times = summary["gate_times_s"]
+    assert len(times) == 10 and times == sorted(times)
+    later = summary["turns"][1:]
+    assert len(later) >= 8
+    (edge_mean, edge_sd), (radius_mean, radius_sd) = PUBLISHED[13.0]
+    radius = sum(t["min_radius_m"] for t in later) / len(later)
+    edge = sum(t["max_edge_angle_deg"] for t in later) / len(later)
+    assert radius == pytest.approx(summary["mean_min_radius_m"], rel=1e-12)
+    assert abs(radius - radius_mean) <= 2 * radius_sd
+    assert abs(edge - edge_mean) <= 2 * edge_sd
+    # each turn within the controller's limits: the edge at most max_edge_angle (75 deg)
+    assert all(t["max_edge_angle_deg"] <= 75.0 + 1e-6 for t in summary["turns"])
+    assert times[-1] < summary["course_time_s"] < times[-1] + 2.0

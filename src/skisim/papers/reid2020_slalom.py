@@ -4,12 +4,12 @@ in Sports and Active Living 2:25 (2020): the field data of two slalom courses on
 The published figures (abstract) and the two courses the validation runs, the same content as
 ``examples/course_reid_10m.toml`` and ``examples/course_reid_13m.toml`` (a test keeps them
 equal). The courses' lateral offset, gate count, start speed, snow and ski are not the paper's:
-chosen, as the example files say.
+chosen, as the example files say; so are the 13 m course's controller gains (:data:`RACER_13M`).
 """
 
 from __future__ import annotations
 
-__all__ = ["REFERENCE", "PUBLISHED", "COURSE_CONFIGS"]
+__all__ = ["REFERENCE", "PUBLISHED", "COURSE_CONFIGS", "RACER_13M"]
 
 #: The citation the reports print.
 REFERENCE = ("Reid, Haugen, Gilgien, Kipp, Smith, Alpine Ski Motion Characteristics in Slalom, "
@@ -20,8 +20,19 @@ REFERENCE = ("Reid, Haugen, Gilgien, Kipp, Smith, Alpine Ski Motion Characterist
 PUBLISHED = {10.0: ((65.7, 1.7), (3.96, 0.23)), 13.0: ((71.0, 1.9), (4.94, 0.59))}
 
 
-def _course(gate_distance: float, offset: float) -> dict:
-    return {
+#: The controller's gains on the 13 m course (``[racer]``, SI units; the other gains are
+#: :class:`skisim.specs.course.RacerControl`'s defaults): a random search of 160 sets of
+#: twelve gains for a finished course, rounded to two digits (docs/validation/course.md, "The
+#: 13 m course finished"). Chosen for finishing, not for the field's figures, which they are
+#: then checked against.
+RACER_13M = {"preview_time": 0.13, "reference_frequency": 11.0, "balance_frequency": 4.0,
+             "heading_gain": 0.14, "plan_speed": 11.0, "speed_gain": 0.15,
+             "pole_clearance": 0.4, "max_roll_acceleration": 45.0,
+             "max_roll_rate_fraction": 0.9}
+
+
+def _course(gate_distance: float, offset: float, racer: dict | None = None) -> dict:
+    config = {
         "title": f"slalom after Reid et al. 2020: 19 deg, {gate_distance:g} m gates",
         "ski": {"preset": "xt165"},
         "snow": {"preset": "race"},
@@ -30,8 +41,11 @@ def _course(gate_distance: float, offset: float) -> dict:
         "course": {"v0": 10.0, "finish_x": 10.0 * gate_distance, "duration": 20.0,
                    "rhythm": {"gate_distance": gate_distance, "offset": offset, "count": 10}},
     }
+    if racer:
+        config["racer"] = dict(racer)
+    return config
 
 
 #: Gate distance [m] -> the raw ``course`` config of that course (pass a deep copy to
 #: :func:`skisim.io.config.load_config`).
-COURSE_CONFIGS = {10.0: _course(10.0, 4.0), 13.0: _course(13.0, 5.0)}
+COURSE_CONFIGS = {10.0: _course(10.0, 4.0), 13.0: _course(13.0, 5.0, RACER_13M)}

@@ -16,6 +16,7 @@ import copy
 import math
 
 from ..papers.reid2020_slalom import COURSE_CONFIGS, PUBLISHED
+from ..specs.course import RacerControl
 
 __all__ = ["SOURCE", "COURSE_STUDY", "COURSE_GOALS_PCT", "CARVE_LOAD_BW", "carve_config",
            "carved_radius", "carving_cells", "course_case", "course_cells", "course_cell_group"]
@@ -29,8 +30,17 @@ COURSE_GOALS_PCT = {(SOURCE, "gates passed"): 0.0}
 _DISTANCES = sorted(COURSE_CONFIGS)
 _BASE = COURSE_CONFIGS[_DISTANCES[0]]
 
+_RACER_KEYS = sorted({k for d in _DISTANCES for k in COURSE_CONFIGS[d].get("racer", {})})
+
+
+def _racer_value(distance: float, key: str) -> float:
+    """The course's ``[racer] key``, or the controller's default (SI) where it sets none."""
+    return COURSE_CONFIGS[distance].get("racer", {}).get(key, getattr(RacerControl(), key))
+
+
 #: Both courses as one study (cached in the validation's ``studies/validate-course``): the
-#: 10 m course's config, the 13 m course's gate distance, offset and finish zipped onto it.
+#: 10 m course's config, the 13 m course's gate distance, offset, finish and controller gains
+#: zipped onto it (a gain a course leaves unset at the controller's default).
 COURSE_STUDY = {
     "name": "validate-course",
     "command": "course",
@@ -42,6 +52,7 @@ COURSE_STUDY = {
         "course.rhythm.offset": [COURSE_CONFIGS[d]["course"]["rhythm"]["offset"]
                                  for d in _DISTANCES],
         "course.finish_x": [COURSE_CONFIGS[d]["course"]["finish_x"] for d in _DISTANCES],
+        **{f"racer.{k}": [_racer_value(d, k) for d in _DISTANCES] for k in _RACER_KEYS},
     }]},
 }
 
