@@ -22,11 +22,16 @@ against), the baseline of the compiled loop in the same run. ``--skier`` also ti
 13 s skier reference run (``skisim turn
 examples/seed002_sequence.toml --json``) as a second baseline. ``--gs`` also times the
 giant-slalom example the racer finishes (``examples/course_gs_25m.toml``, 10 gates, about
-17.5 s simulated): a finished course's whole command and run phase. The first process of a worktree
+17.5 s simulated): a finished course's whole command and run phase. ``--slalom13`` also times
+the 20-gate slalom the racer finishes: ``examples/course_reid_13m.toml`` (13 m pole to pole,
+5 m offset, its own controller gains) with 20 gates, the finish 10 m below the last pole and
+``course.duration`` 40 s, about 23 s simulated; its whole command is the goal's figure when it
+finishes. The first process of a worktree
 compiles the numba kernels (minutes): ``--warm-up`` runs a short course first, not counted.
 Run from the repository root:
 
     python benchmarks/bench_course.py [--runs 1] [--warm-up] [--skier] [--python-steps] [--gs]
+        [--slalom13]
 """
 
 from __future__ import annotations
@@ -118,6 +123,8 @@ def main(argv=None) -> int:
                         help="also time both courses with the racer's Python reference steps")
     parser.add_argument("--gs", action="store_true",
                         help="also time the giant-slalom example, a course the racer finishes")
+    parser.add_argument("--slalom13", action="store_true",
+                        help="also time the 13 m example with 20 gates, a slalom it finishes")
     args = parser.parse_args(argv)
     cli = [sys.executable, "-m", "skisim"]
     variants = [("", cli)]
@@ -153,6 +160,18 @@ def main(argv=None) -> int:
                                             "--json"])
                 report("giant slalom (10 gates, examples/course_gs_25m.toml)", wall, cpu,
                        summary)
+        finished13 = []
+        if args.slalom13:
+            step13 = math.sqrt(13.0 ** 2 - 5.0 ** 2)
+            for _ in range(args.runs):
+                wall, cpu, summary = timed([
+                    *cli, "course", str(REPO / "examples" / "course_reid_13m.toml"), "--json",
+                    "--set", f"course.rhythm.count={COUNT}",
+                    "--set", f"course.finish_x={COUNT * step13 + 10.0:g}",
+                    "--set", f"course.duration={DURATION:g}"])
+                report(f"13 m slalom ({COUNT} gates, examples/course_reid_13m.toml)", wall, cpu,
+                       summary)
+                finished13.append((wall, summary))
         if args.skier:
             wall, cpu, summary = timed(skier)
             print(f"seed 002 skier, 13 s reference run: {wall:.2f} s wall, {cpu:.2f} s CPU; run "
@@ -169,6 +188,13 @@ def main(argv=None) -> int:
                         f"{', '.join(sorted(ends))} too: compare wall s per simulated s")
             print("goal (20-gate slalom < 20 s wall): not measurable, the slalom ended "
                   f"{summary.get('status')}; {stand_in}")
+    for wall, summary in finished13:
+        if summary.get("status") == "finished":
+            verdict = "met" if wall < 20.0 else "not met"
+            print(f"goal (20-gate slalom < 20 s wall), the 13 m slalom: {verdict} "
+                  f"({wall:.2f} s wall, {summary['course_time_s']:.2f} s simulated)")
+        else:
+            print(f"goal, the 13 m slalom: not measurable, it ended {summary.get('status')}")
     for wall, summary in straight:
         if summary.get("status") == "finished":
             verdict = "under" if wall < 20.0 else "over"
