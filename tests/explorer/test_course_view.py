@@ -56,6 +56,21 @@ def test_the_design_in_use_is_the_racers_ski():
     assert ski.EI == pytest.approx(1.2 * plain.EI, rel=1e-12)
 
 
+def test_the_racer_preset_is_the_13_m_courses_controller():
+    """The form's controller gains ``reid-13m`` are the shipped 13 m course's controller; left
+    empty, the controller's defaults."""
+    from skisim.cases.course import course_specs
+    from skisim.specs.course import RacerControl
+
+    geometry = {"course.rhythm.gate_distance": "13", "course.rhythm.offset": "5"}
+    chosen = course_specs(course_config(course_form(**geometry, **{"racer.preset": "reid-13m"})))
+    shipped = course_specs(load_config(EXAMPLES / "course_reid_13m.toml", command="course"))
+    assert chosen["control"] == shipped["control"]
+    assert chosen["control"] != RacerControl()
+    empty = course_specs(course_config(course_form(**geometry, **{"racer.preset": ""})))
+    assert empty["control"] == RacerControl()
+
+
 @pytest.mark.parametrize(("fields", "field", "start"), [
     ({"course.rhythm.count": str(MAX_COURSE_GATES + 1)}, "course.rhythm.count",
      f"error: course.rhythm.count = {MAX_COURSE_GATES + 1}: the explorer runs at most "
@@ -67,6 +82,7 @@ def test_the_design_in_use_is_the_racers_ski():
     ({"course.v0": "inf"}, "course.v0", "error: course.v0 = inf"),
     ({"course.rhythm.offset": "12"}, "course.rhythm.offset", "error: course.rhythm.offset = "),
     ({"snow.preset": "powder"}, "snow.preset", "error: snow.preset = 'powder'"),
+    ({"racer.preset": "reid-10m"}, "racer.preset", "error: racer.preset = 'reid-10m'"),
 ])
 def test_bad_course_input_names_its_field(fields, field, start):
     with pytest.raises(FormError) as caught:
@@ -76,8 +92,11 @@ def test_bad_course_input_names_its_field(fields, field, start):
 
 
 def test_the_api_publishes_the_caps_and_refuses_bad_input_by_field(client):
+    from skisim.papers.reid2020_slalom import RACER_PRESETS
+
     status, body = client.json("/api/options")
     assert status == 200 and "course" in body["turn_models"]
+    assert body["racer_presets"] == list(RACER_PRESETS)
     assert body["caps"]["course"] == {"max_gates": MAX_COURSE_GATES,
                                       "max_simulated_s": MAX_COURSE_SIMULATED_S}
     for fields, field in (({"course.rhythm.count": "25"}, "course.rhythm.count"),
@@ -129,6 +148,17 @@ def test_the_api_course_result_is_run_courses(client):
         [(g["x"], g["y"], g["pass"]) for g in course_config(course_form())["course"]["gates"]]
 
 
+def run_on_page(page) -> str:
+    """Click Run on the Turn view, wait for the job to end done; its id."""
+    page.click("#t-run")
+    page.wait_for_function("() => ['done', 'failed'].includes(document.querySelector("
+                           "'#t-status').dataset.state)", timeout=180_000)
+    assert page.get_attribute("#t-status", "data-state") == "done", \
+        page.text_content("#t-status")
+    return page.evaluate("() => document.querySelector('#t-download-json')"
+                         ".getAttribute('href').split('/')[3]")
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(("width", "height"), [(1300, 1000), (390, 844)])
 def test_the_page_shows_the_apis_outcome_and_gates(open_page, client, width, height):
@@ -139,13 +169,7 @@ def test_the_page_shows_the_apis_outcome_and_gates(open_page, client, width, hei
     page.fill("#course-count", SHORT["course.rhythm.count"])
     page.fill("#course-duration", SHORT["course.duration"])
     page.fill("#course-v0", SHORT["course.v0"])
-    page.click("#t-run")
-    page.wait_for_function("() => ['done', 'failed'].includes(document.querySelector("
-                           "'#t-status').dataset.state)", timeout=180_000)
-    assert page.get_attribute("#t-status", "data-state") == "done", \
-        page.text_content("#t-status")
-    job_id = page.evaluate("() => document.querySelector('#t-download-json')"
-                           ".getAttribute('href').split('/')[3]")
+    job_id = run_on_page(page)
     status, job = client.json(f"/api/turn/{job_id}?watch=0")
     assert status == 200 and job["state"] == "done"
     summary = job["result"]["summary"]
@@ -172,4 +196,34 @@ def test_the_page_shows_the_apis_outcome_and_gates(open_page, client, width, hei
         assert ys == pytest.approx(foot["y_m"], rel=1e-12)
     assert not page.is_visible("#t-track")
     assert page.evaluate("() => document.documentElement.scrollWidth") <= width
+    assert page.errors == []
+
+
+@pytest.mark.slow
+def test_the_pages_controller_preset_gives_the_presets_run(open_page, client):
+    """Choosing the 13 m course's gains on the page runs them: three 13 m gates, 5 s; the
+    page's outcome is the API's, which is ``run_course`` on the form with the preset, and the
+    default controller on the same form misses a gate."""
+    from skisim.cases.course import run_course
+
+    fields = {"course.rhythm.gate_distance": "13", "course.rhythm.offset": "5",
+              "course.rhythm.count": "3", "course.duration": "5", "course.v0": "10"}
+    page = open_page(1300, 1000)
+    page.click("#tab-turn")
+    page.select_option("#t-model", "course")
+    for key, value in fields.items():
+        page.fill(f'.field[data-key="{key}"] input', value)
+    page.select_option("#course-racer", "reid-13m")
+    job_id = run_on_page(page)
+    summary = client.json(f"/api/turn/{job_id}?watch=0")[1]["result"]["summary"]
+    shown = page.eval_on_selector_all(
+        "#course-numbers tr", "rows => Object.fromEntries(rows.map(r => "
+        "[r.dataset.key, JSON.parse(r.children[1].dataset.value)]))")
+    own, _ = run_course(course_config({"model": "course",
+                                       "fields": {**fields, "racer.preset": "reid-13m"}}))
+    assert shown["status"] == summary["status"] == own["status"] == "finished"
+    assert shown["gates_passed"] == summary["gates_passed"] == own["gates_passed"] == 3
+    assert summary["course_time_s"] == pytest.approx(own["course_time_s"], rel=1e-9)
+    default, _ = run_course(course_config({"model": "course", "fields": fields}))
+    assert default["status"] == "missed_gate" and default["gates_passed"] < 3
     assert page.errors == []

@@ -127,6 +127,42 @@ def test_racer_control_limits():
         RacerControl(control_interval=0.0)
 
 
+def test_a_racer_preset_gives_its_gains_under_the_keys_given_beside_it():
+    import dataclasses
+
+    from skisim.cases.course import racer_control
+    from skisim.papers.reid2020_slalom import RACER_13M
+
+    cfg = {k: dict(v) for k, v in BASE.items()}
+    cfg["racer"] = {"preset": "reid-13m", "plan_speed": "40 km/h"}
+    resolved = load_config(cfg, command="course")
+    assert resolved["racer"] == {"preset": "reid-13m", "plan_speed": pytest.approx(40 / 3.6)}
+    control = racer_control(resolved)
+    default = RacerControl()
+    for field in dataclasses.fields(RacerControl):
+        value = getattr(control, field.name)
+        if field.name == "plan_speed":
+            assert value == pytest.approx(40 / 3.6)            # the key given wins
+        elif field.name in RACER_13M:
+            assert value == RACER_13M[field.name], field.name
+        else:
+            assert value == getattr(default, field.name), field.name
+    # the preset alone is the preset's gains, and no preset the defaults
+    cfg["racer"] = {"preset": "reid-13m"}
+    assert racer_control(load_config(cfg, command="course")) == RacerControl(**RACER_13M)
+    cfg.pop("racer")
+    assert racer_control(load_config(cfg, command="course")) == default
+
+
+def test_an_unknown_racer_preset_names_the_field():
+    cfg = {k: dict(v) for k, v in BASE.items()}
+    cfg["racer"] = {"preset": "reid-10m"}
+    with pytest.raises(ConfigError) as err:
+        load_config(cfg, command="course")
+    assert err.value.field == "racer.preset"
+    assert "reid-13m" in str(err.value)
+
+
 def test_turns_are_cut_at_the_commanded_edge_changes():
     import numpy as np
     import xarray as xr

@@ -25,7 +25,17 @@ from skisim.specs.skier import Skier, default_skier_solver
 from .common import CaseClock, build_ski, build_snow, given
 from .turn import SKIER_SOLVER_KEYS, _check_validity
 
-__all__ = ["course_specs", "run_course"]
+__all__ = ["course_specs", "racer_control", "run_course"]
+
+
+def racer_control(cfg: Mapping) -> RacerControl:
+    """The controller of a resolved ``course`` config: ``[racer]``'s keys over its ``preset``'s
+    gains (:data:`skisim.papers.reid2020_slalom.RACER_PRESETS`) over the defaults."""
+    from skisim.papers.reid2020_slalom import RACER_PRESETS
+
+    racer = dict(given(cfg.get("racer")))
+    name = racer.pop("preset", None)
+    return RacerControl(**{**(RACER_PRESETS[name] if name else {}), **racer})
 
 
 def course_specs(cfg: Mapping) -> dict:
@@ -45,7 +55,7 @@ def course_specs(cfg: Mapping) -> dict:
         "slope": Slope(**given(cfg.get("slope"))),
         "course": course,
         "skier": Skier(**given(cfg.get("skier"))),
-        "control": RacerControl(**given(cfg.get("racer"))),
+        "control": racer_control(cfg),
         "solver": default_skier_solver(**solver_kw),
         "contact": ContactSettings(**given(cfg.get("contact"))),
         "duration": float(c.get("duration", 60.0)),

@@ -37,7 +37,7 @@ COURSE_BASE["course"]["duration"] = DEFAULT_DURATION_S
 #: The course form's fields (dotted ``--set`` keys).
 COURSE_FIELD_KEYS = ("ski.preset", "snow.preset", "course.rhythm.gate_distance",
                      "course.rhythm.offset", "course.rhythm.count", "course.v0",
-                     "course.duration")
+                     "course.duration", "racer.preset")
 
 
 def _resolve(base: dict, overrides: list[str]) -> dict:

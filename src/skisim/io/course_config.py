@@ -5,8 +5,10 @@ poles in metres, x down the fall line from the start, y across the slope, + to t
 downhill; ``pass`` the side of the pole on which the path crosses the gate line) and the finish
 line ``finish_x``; instead of ``gates`` a rhythmic course may be generated with
 ``rhythm = {gate_distance, offset, count}`` (optionally ``first_x``, ``first_pass``).
-``[racer]`` sets the controller's gains and limits (:class:`skisim.specs.course.RacerControl`);
-the body is ``[skier]`` (shared with the seed-002 skier). The slope is ``[slope]``, the snow
+``[racer]`` sets the controller's gains and limits (:class:`skisim.specs.course.RacerControl`),
+optionally from a named set, ``preset = "reid-13m"`` (the 13 m Reid course's gains,
+:data:`skisim.papers.reid2020_slalom.RACER_PRESETS`; kept by name, the keys given beside it
+win); the body is ``[skier]`` (shared with the seed-002 skier). The slope is ``[slope]``, the snow
 ``[snow]`` (``preset = "race"``), the ski ``[ski]``.
 
 Checks that need the ski (two gates closer than a ski length) run when the case builds the
@@ -20,6 +22,7 @@ from typing import Literal
 
 from pydantic import ConfigDict, Field, model_validator
 
+from skisim.papers.reid2020_slalom import RACER_PRESETS
 from skisim.specs.course import MAX_COURSE_LENGTH, MAX_RHYTHM_GATES
 
 from .config import ConfigSection, FieldProblem, Quantity, register_section
@@ -115,8 +118,10 @@ class CourseSection(ConfigSection):
 
 class RacerSection(ConfigSection):
     """``[racer]``: the racer's control gains and limits
-    (:class:`skisim.specs.course.RacerControl`; unset keys take its defaults)."""
+    (:class:`skisim.specs.course.RacerControl`; unset keys take the preset's, then its
+    defaults)."""
 
+    preset: Literal[tuple(RACER_PRESETS)] | None = None
     pole_clearance: Quantity("length", nonnegative=True) = None
     line_radius: Quantity("length", positive=True) = None
     preview_time: Quantity("time", nonnegative=True) = None

@@ -9,7 +9,7 @@ chosen, as the example files say; so are the 13 m course's controller gains (:da
 
 from __future__ import annotations
 
-__all__ = ["REFERENCE", "PUBLISHED", "COURSE_CONFIGS", "RACER_13M"]
+__all__ = ["REFERENCE", "PUBLISHED", "COURSE_CONFIGS", "RACER_13M", "RACER_PRESETS"]
 
 #: The citation the reports print.
 REFERENCE = ("Reid, Haugen, Gilgien, Kipp, Smith, Alpine Ski Motion Characteristics in Slalom, "
@@ -29,6 +29,9 @@ RACER_13M = {"preview_time": 0.13, "reference_frequency": 11.0, "balance_frequen
              "heading_gain": 0.14, "plan_speed": 11.0, "speed_gain": 0.15,
              "pole_clearance": 0.4, "max_roll_acceleration": 45.0,
              "max_roll_rate_fraction": 0.9}
+
+#: Named gain sets, ``[racer] preset = NAME`` (the keys given beside it win).
+RACER_PRESETS = {"reid-13m": RACER_13M}
 
 
 def _course(gate_distance: float, offset: float, racer: dict | None = None) -> dict:
