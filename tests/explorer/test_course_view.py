@@ -11,7 +11,7 @@ import time
 import pytest
 from explorer.explorerhelpers import EXAMPLES
 
-from skisim.explorer.course import COURSE_BASE, course_config
+from skisim.explorer.course import COURSE_BASE, DEFAULT_RACER_PRESET, course_config
 from skisim.explorer.limits import MAX_COURSE_GATES, MAX_COURSE_SIMULATED_S
 from skisim.explorer.pressure import FormError
 from skisim.io.config import load_config
@@ -27,12 +27,18 @@ def course_form(**fields) -> dict:
 
 def test_the_form_is_the_shipped_course_with_its_fields():
     import skisim.io.course_config  # noqa: F401
+    from skisim.cases.course import course_specs
+    from skisim.specs.course import RacerControl
 
     shipped = load_config(EXAMPLES / "course_reid_10m.toml", command="course")
     base = load_config(copy.deepcopy(COURSE_BASE), command="course")
-    assert {k: v for k, v in base.items() if k != "course"} == \
-        {k: v for k, v in shipped.items() if k != "course"}
+    assert {k: v for k, v in base.items() if k not in ("course", "racer")} == \
+        {k: v for k, v in shipped.items() if k not in ("course", "racer")}
     assert base["course"]["gates"] == shipped["course"]["gates"]
+    # the gains the page's form starts at are the example's own; an empty field, the defaults
+    opened = course_specs(course_config(course_form(**{"racer.preset": DEFAULT_RACER_PRESET})))
+    assert opened["control"] == course_specs(shipped)["control"] != RacerControl()
+    assert course_specs(course_config(course_form()))["control"] == RacerControl()
     cfg = course_config(course_form(**{"course.rhythm.gate_distance": "13",
                                        "course.rhythm.offset": "5", "course.rhythm.count": "3",
                                        "snow.preset": "race-soft", "ski.preset": "xt165"}))
@@ -82,7 +88,7 @@ def test_the_racer_preset_is_the_13_m_courses_controller():
     ({"course.v0": "inf"}, "course.v0", "error: course.v0 = inf"),
     ({"course.rhythm.offset": "12"}, "course.rhythm.offset", "error: course.rhythm.offset = "),
     ({"snow.preset": "powder"}, "snow.preset", "error: snow.preset = 'powder'"),
-    ({"racer.preset": "reid-10m"}, "racer.preset", "error: racer.preset = 'reid-10m'"),
+    ({"racer.preset": "reid-12m"}, "racer.preset", "error: racer.preset = 'reid-12m'"),
 ])
 def test_bad_course_input_names_its_field(fields, field, start):
     with pytest.raises(FormError) as caught:
@@ -97,6 +103,7 @@ def test_the_api_publishes_the_caps_and_refuses_bad_input_by_field(client):
     status, body = client.json("/api/options")
     assert status == 200 and "course" in body["turn_models"]
     assert body["racer_presets"] == list(RACER_PRESETS)
+    assert body["racer_preset"] == DEFAULT_RACER_PRESET in RACER_PRESETS
     assert body["caps"]["course"] == {"max_gates": MAX_COURSE_GATES,
                                       "max_simulated_s": MAX_COURSE_SIMULATED_S}
     for fields, field in (({"course.rhythm.count": "25"}, "course.rhythm.count"),
@@ -224,6 +231,35 @@ def test_the_pages_controller_preset_gives_the_presets_run(open_page, client):
     assert shown["status"] == summary["status"] == own["status"] == "finished"
     assert shown["gates_passed"] == summary["gates_passed"] == own["gates_passed"] == 3
     assert summary["course_time_s"] == pytest.approx(own["course_time_s"], rel=1e-9)
+    default, _ = run_course(course_config({"model": "course", "fields": fields}))
+    assert default["status"] == "missed_gate" and default["gates_passed"] < 3
+    assert page.errors == []
+
+
+@pytest.mark.slow
+def test_the_page_as_it_opens_runs_the_10_m_examples_controller(open_page, client):
+    """The course form as the page opens it, three gates and 5 s, is the CLI's run of
+    ``examples/course_reid_10m.toml`` on the same three gates (its own gains: it finishes);
+    the form with the controller's defaults misses a gate."""
+    from skisim.cases.course import run_course
+
+    fields = {"course.rhythm.count": "3", "course.duration": "5"}
+    page = open_page(1300, 1000)
+    page.click("#tab-turn")
+    page.select_option("#t-model", "course")
+    for key, value in fields.items():
+        page.fill(f'.field[data-key="{key}"] input', value)
+    job_id = run_on_page(page)
+    summary = client.json(f"/api/turn/{job_id}?watch=0")[1]["result"]["summary"]
+    step = math.sqrt(10.0 ** 2 - 4.0 ** 2)
+    cli, _ = run_course(load_config(
+        EXAMPLES / "course_reid_10m.toml",
+        ["course.rhythm.count=3", "course.duration=5", f"course.finish_x={4 * step!r}"],
+        command="course"))
+    assert summary["status"] == cli["status"] == "finished"
+    assert summary["gates_passed"] == cli["gates_passed"] == 3
+    assert summary["course_time_s"] == pytest.approx(cli["course_time_s"], rel=1e-9)
+    assert summary["gate_times_s"] == pytest.approx(cli["gate_times_s"], rel=1e-9)
     default, _ = run_course(course_config({"model": "course", "fields": fields}))
     assert default["status"] == "missed_gate" and default["gates_passed"] < 3
     assert page.errors == []

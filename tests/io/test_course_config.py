@@ -4,6 +4,7 @@ input the course command rejects (naming the field), the rhythmic generator."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -156,11 +157,26 @@ def test_a_racer_preset_gives_its_gains_under_the_keys_given_beside_it():
 
 def test_an_unknown_racer_preset_names_the_field():
     cfg = {k: dict(v) for k, v in BASE.items()}
-    cfg["racer"] = {"preset": "reid-10m"}
+    cfg["racer"] = {"preset": "reid-12m"}
     with pytest.raises(ConfigError) as err:
         load_config(cfg, command="course")
     assert err.value.field == "racer.preset"
-    assert "reid-13m" in str(err.value)
+    assert "reid-10m" in str(err.value) and "reid-13m" in str(err.value)
+
+
+@pytest.mark.parametrize("preset, example", [("reid-10m", "course_reid_10m.toml"),
+                                             ("reid-13m", "course_reid_13m.toml")])
+def test_each_racer_preset_is_its_example_courses_controller(preset, example):
+    """``preset = NAME`` alone gives the controller of the example whose gains it names (the
+    example spells them out key by key)."""
+    from skisim.cases.course import racer_control
+
+    cfg = {k: dict(v) for k, v in BASE.items()}
+    cfg["racer"] = {"preset": preset}
+    shipped = load_config(Path(__file__).resolve().parents[2] / "examples" / example,
+                          command="course")
+    assert racer_control(load_config(cfg, command="course")) == racer_control(shipped) \
+        != RacerControl()
 
 
 def test_turns_are_cut_at_the_commanded_edge_changes():

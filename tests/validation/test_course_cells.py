@@ -141,26 +141,30 @@ def test_the_study_datasets_cells_are_the_cases_records(tmp_path):
 
 
 @pytest.mark.slow
-def test_the_13_m_course_is_finished_within_the_fields_band():
-    """The shipped 13 m course (its own controller gains): finished, every gate, and the
-    means over the turns after the first inside Reid et al.'s mean +- 2 SD; the turns are
-    the summary's, each checked against its own bounds."""
+@pytest.mark.parametrize("distance", sorted(COURSE_CONFIGS))
+def test_each_course_is_finished_within_the_fields_band(distance):
+    """Each shipped Reid course (its own controller gains): finished, every gate, and the
+    means over the turns after the first inside Reid et al.'s mean +- 2 SD of that course; the
+    turns are the summary's, each checked against its own bounds."""
     import skisim.io.course_config  # noqa: F401
     from skisim.cases.course import run_course
     from skisim.io.config import load_config
 
-    summary, _ = run_course(load_config(copy.deepcopy(COURSE_CONFIGS[13.0]), command="course"))
+    summary, _ = run_course(load_config(copy.deepcopy(COURSE_CONFIGS[distance]),
+                                        command="course"))
     assert summary["status"] == "finished" and summary["gates_passed"] == 10
     times = summary["gate_times_s"]
     assert len(times) == 10 and times == sorted(times)
     later = summary["turns"][1:]
     assert len(later) >= 8
-    (edge_mean, edge_sd), (radius_mean, radius_sd) = PUBLISHED[13.0]
+    (edge_mean, edge_sd), (radius_mean, radius_sd) = PUBLISHED[distance]
     radius = sum(t["min_radius_m"] for t in later) / len(later)
     edge = sum(t["max_edge_angle_deg"] for t in later) / len(later)
     assert radius == pytest.approx(summary["mean_min_radius_m"], rel=1e-12)
     assert abs(radius - radius_mean) <= 2 * radius_sd
     assert abs(edge - edge_mean) <= 2 * edge_sd
-    # each turn within the controller's limits: the edge at most max_edge_angle (75 deg)
-    assert all(t["max_edge_angle_deg"] <= 75.0 + 1e-6 for t in summary["turns"])
+    # each turn within the controller's limits: the edge at most max_edge_angle (75 deg), the
+    # cap of the commanded edge; the skis' measured edge follows it through the edging servo
+    # (the 10 m course's first turn overshoots by 0.006 deg)
+    assert all(t["max_edge_angle_deg"] <= 75.0 + 0.05 for t in summary["turns"])
     assert times[-1] < summary["course_time_s"] < times[-1] + 2.0

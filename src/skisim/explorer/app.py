@@ -200,9 +200,11 @@ def create_app(folder: str | Path | None = None, *, max_running: int = MAX_RUNNI
         from skisim.data import SKI_PRESETS, SNOW_PRESETS
         from skisim.papers.reid2020_slalom import RACER_PRESETS
 
+        from .course import DEFAULT_RACER_PRESET
+
         return JSONResponse({
             "ski_presets": list(SKI_PRESETS), "snow_presets": list(SNOW_PRESETS),
-            "racer_presets": list(RACER_PRESETS),
+            "racer_presets": list(RACER_PRESETS), "racer_preset": DEFAULT_RACER_PRESET,
             "pressure_form": DEFAULT_FORM, "turn_models": list(TURN_MODELS),
             "turn_limits": {"max_running": jobs.max_running, "max_queued": jobs.max_queued,
                             "max_simulated_s": MAX_SIMULATED_S},

@@ -2,12 +2,14 @@
 
 The form's ``model = "course"`` takes the course's few fields (``course.rhythm.gate_distance``,
 ``course.rhythm.offset``, ``course.rhythm.count``, ``course.v0``, ``course.duration``,
-``snow.preset``, ``ski.preset`` or the Ski view's design) over the base
-:data:`COURSE_BASE` (the ``course_reid_10m`` example, simulated for 10 s), each read
-like ``--set key=text``; the finish lies one fall-line gate step below the last pole. The run
-goes through the same bounded worker queue as a turn (:class:`skisim.explorer.turns.TurnJobs`)
-with the caps of :mod:`skisim.explorer.limits` (:data:`~skisim.explorer.limits.MAX_COURSE_GATES`
-gates, :data:`~skisim.explorer.limits.MAX_COURSE_SIMULATED_S` simulated), and the page draws
+``snow.preset``, ``ski.preset`` or the Ski view's design, ``racer.preset``) over the base
+:data:`COURSE_BASE` (the ``course_reid_10m`` example, simulated for 10 s, its gains taken out:
+the page's form starts at :data:`DEFAULT_RACER_PRESET`, the same gains, and left empty the
+field means the controller's defaults), each read like ``--set key=text``; the finish lies
+one fall-line gate step below the last pole. The run goes through the same bounded worker
+queue as a turn (:class:`skisim.explorer.turns.TurnJobs`) with the caps of
+:mod:`skisim.explorer.limits` (:data:`~skisim.explorer.limits.MAX_COURSE_GATES` gates,
+:data:`~skisim.explorer.limits.MAX_COURSE_SIMULATED_S` simulated), and the page draws
 :func:`course_track` (the gates, the CoM path coloured by speed, the planned line) beside the
 summary of :func:`skisim.cases.course.run_course`.
 """
@@ -22,17 +24,23 @@ from skisim.papers.reid2020_slalom import COURSE_CONFIGS
 from .limits import MAX_COURSE_GATES, MAX_COURSE_SIMULATED_S
 from .pressure import FormError, error_message
 
-__all__ = ["COURSE_BASE", "COURSE_FIELD_KEYS", "DEFAULT_DURATION_S", "course_config",
-           "course_track"]
+__all__ = ["COURSE_BASE", "COURSE_FIELD_KEYS", "DEFAULT_DURATION_S", "DEFAULT_RACER_PRESET",
+           "course_config", "course_track"]
 
 #: The simulated time of a course form that leaves ``course.duration`` empty (the example's
 #: 20 s is above the cap). [s]
 DEFAULT_DURATION_S = 10.0
 
 #: The raw config a course form starts from: Reid et al. 2020's 10 m slalom, simulated for
-#: :data:`DEFAULT_DURATION_S`.
+#: :data:`DEFAULT_DURATION_S`, without its ``[racer]`` gains (``racer.preset`` chooses them:
+#: explicit keys here would win over any preset the form names).
 COURSE_BASE = copy.deepcopy(COURSE_CONFIGS[10.0])
 COURSE_BASE["course"]["duration"] = DEFAULT_DURATION_S
+COURSE_BASE.pop("racer", None)
+
+#: The controller gains the page's course form starts at: the 10 m course's own, so that the
+#: form as it opens runs ``examples/course_reid_10m.toml`` (for the duration).
+DEFAULT_RACER_PRESET = "reid-10m"
 
 #: The course form's fields (dotted ``--set`` keys).
 COURSE_FIELD_KEYS = ("ski.preset", "snow.preset", "course.rhythm.gate_distance",

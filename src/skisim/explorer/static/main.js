@@ -109,7 +109,7 @@ export async function start() {
   fillSelect($("#t-model"), o.turn_models, o.turn_models[0]);
   fillSelect($("#course-snow"), [""].concat(o.snow_presets), "");
   $("#course-snow").options[0].textContent = "(the course's: race)";
-  fillSelect($("#course-racer"), [""].concat(o.racer_presets), "");
+  fillSelect($("#course-racer"), [""].concat(o.racer_presets), o.racer_preset);
   $("#course-racer").options[0].textContent = "(the controller's defaults)";
   fillSelect($("#t-ski\\.preset"), ["", "__design__"].concat(o.ski_presets), "");
   $("#t-ski\\.preset").options[0].textContent = "(the example's ski)";
