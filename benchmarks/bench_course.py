@@ -26,12 +26,14 @@ giant-slalom example the racer finishes (``examples/course_gs_25m.toml``, 10 gat
 the 20-gate slalom the racer finishes: ``examples/course_reid_13m.toml`` (13 m pole to pole,
 5 m offset, its own controller gains) with 20 gates, the finish 10 m below the last pole and
 ``course.duration`` 40 s, about 23 s simulated; its whole command is the goal's figure when it
-finishes. The first process of a worktree
-compiles the numba kernels (minutes): ``--warm-up`` runs a short course first, not counted.
+finishes. ``--slalom10`` likewise times ``examples/course_reid_10m.toml`` (its own gains) with
+20 gates, the finish 10 m below the last pole (about 21 s simulated). The first process of a
+worktree compiles the numba kernels (minutes): ``--warm-up`` runs a short course first, not
+counted.
 Run from the repository root:
 
     python benchmarks/bench_course.py [--runs 1] [--warm-up] [--skier] [--python-steps] [--gs]
-        [--slalom13]
+        [--slalom13] [--slalom10]
 """
 
 from __future__ import annotations
@@ -125,6 +127,8 @@ def main(argv=None) -> int:
                         help="also time the giant-slalom example, a course the racer finishes")
     parser.add_argument("--slalom13", action="store_true",
                         help="also time the 13 m example with 20 gates, a slalom it finishes")
+    parser.add_argument("--slalom10", action="store_true",
+                        help="also time the 10 m example (its own gains) with 20 gates")
     args = parser.parse_args(argv)
     cli = [sys.executable, "-m", "skisim"]
     variants = [("", cli)]
@@ -160,18 +164,22 @@ def main(argv=None) -> int:
                                             "--json"])
                 report("giant slalom (10 gates, examples/course_gs_25m.toml)", wall, cpu,
                        summary)
-        finished13 = []
-        if args.slalom13:
-            step13 = math.sqrt(13.0 ** 2 - 5.0 ** 2)
+        examples = []                       # (label, wall, summary) of the Reid examples
+        for chosen, distance, offset in ((args.slalom10, 10.0, 4.0),
+                                         (args.slalom13, 13.0, 5.0)):
+            if not chosen:
+                continue
+            step = math.sqrt(distance ** 2 - offset ** 2)
+            example = f"course_reid_{distance:.0f}m.toml"
             for _ in range(args.runs):
                 wall, cpu, summary = timed([
-                    *cli, "course", str(REPO / "examples" / "course_reid_13m.toml"), "--json",
+                    *cli, "course", str(REPO / "examples" / example), "--json",
                     "--set", f"course.rhythm.count={COUNT}",
-                    "--set", f"course.finish_x={COUNT * step13 + 10.0:g}",
+                    "--set", f"course.finish_x={COUNT * step + 10.0:g}",
                     "--set", f"course.duration={DURATION:g}"])
-                report(f"13 m slalom ({COUNT} gates, examples/course_reid_13m.toml)", wall, cpu,
-                       summary)
-                finished13.append((wall, summary))
+                label = f"{distance:.0f} m slalom"
+                report(f"{label} ({COUNT} gates, examples/{example})", wall, cpu, summary)
+                examples.append((label, wall, summary))
         if args.skier:
             wall, cpu, summary = timed(skier)
             print(f"seed 002 skier, 13 s reference run: {wall:.2f} s wall, {cpu:.2f} s CPU; run "
@@ -188,13 +196,13 @@ def main(argv=None) -> int:
                         f"{', '.join(sorted(ends))} too: compare wall s per simulated s")
             print("goal (20-gate slalom < 20 s wall): not measurable, the slalom ended "
                   f"{summary.get('status')}; {stand_in}")
-    for wall, summary in finished13:
+    for label, wall, summary in examples:
         if summary.get("status") == "finished":
             verdict = "met" if wall < 20.0 else "not met"
-            print(f"goal (20-gate slalom < 20 s wall), the 13 m slalom: {verdict} "
+            print(f"goal (20-gate slalom < 20 s wall), the {label}: {verdict} "
                   f"({wall:.2f} s wall, {summary['course_time_s']:.2f} s simulated)")
         else:
-            print(f"goal, the 13 m slalom: not measurable, it ended {summary.get('status')}")
+            print(f"goal, the {label}: not measurable, it ended {summary.get('status')}")
     for wall, summary in straight:
         if summary.get("status") == "finished":
             verdict = "under" if wall < 20.0 else "over"
