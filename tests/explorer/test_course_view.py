@@ -238,28 +238,29 @@ def test_the_pages_controller_preset_gives_the_presets_run(open_page, client):
 
 @pytest.mark.slow
 def test_the_page_as_it_opens_runs_the_10_m_examples_controller(open_page, client):
-    """The course form as the page opens it, three gates and 5 s, is the CLI's run of
-    ``examples/course_reid_10m.toml`` on the same three gates (its own gains: it finishes);
-    the form with the controller's defaults misses a gate."""
+    """The course form exactly as the page opens it (its gate count and simulated time, read
+    from the page) is the CLI's run of ``examples/course_reid_10m.toml`` on that many gates
+    (its own gains: it finishes); the form with the controller's defaults misses a gate."""
     from skisim.cases.course import run_course
 
-    fields = {"course.rhythm.count": "3", "course.duration": "5"}
     page = open_page(1300, 1000)
     page.click("#tab-turn")
     page.select_option("#t-model", "course")
-    for key, value in fields.items():
-        page.fill(f'.field[data-key="{key}"] input', value)
+    count = int(page.input_value("#course-count"))
+    duration = float(page.input_value("#course-duration"))
+    assert page.input_value("#course-racer") == DEFAULT_RACER_PRESET
     job_id = run_on_page(page)
     summary = client.json(f"/api/turn/{job_id}?watch=0")[1]["result"]["summary"]
     step = math.sqrt(10.0 ** 2 - 4.0 ** 2)
     cli, _ = run_course(load_config(
         EXAMPLES / "course_reid_10m.toml",
-        ["course.rhythm.count=3", "course.duration=5", f"course.finish_x={4 * step!r}"],
-        command="course"))
+        [f"course.rhythm.count={count}", f"course.duration={duration!r}",
+         f"course.finish_x={(count + 1) * step!r}"], command="course"))
     assert summary["status"] == cli["status"] == "finished"
-    assert summary["gates_passed"] == cli["gates_passed"] == 3
+    assert summary["gates_passed"] == cli["gates_passed"] == count
     assert summary["course_time_s"] == pytest.approx(cli["course_time_s"], rel=1e-9)
     assert summary["gate_times_s"] == pytest.approx(cli["gate_times_s"], rel=1e-9)
+    fields = {"course.rhythm.count": str(count), "course.duration": str(duration)}
     default, _ = run_course(course_config({"model": "course", "fields": fields}))
-    assert default["status"] == "missed_gate" and default["gates_passed"] < 3
+    assert default["status"] == "missed_gate" and default["gates_passed"] < count
     assert page.errors == []

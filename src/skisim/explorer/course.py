@@ -3,7 +3,7 @@
 The form's ``model = "course"`` takes the course's few fields (``course.rhythm.gate_distance``,
 ``course.rhythm.offset``, ``course.rhythm.count``, ``course.v0``, ``course.duration``,
 ``snow.preset``, ``ski.preset`` or the Ski view's design, ``racer.preset``) over the base
-:data:`COURSE_BASE` (the ``course_reid_10m`` example, simulated for 10 s, its gains taken out:
+:data:`COURSE_BASE` (the ``course_reid_10m`` example, simulated for 12 s, its gains taken out:
 the page's form starts at :data:`DEFAULT_RACER_PRESET`, the same gains, and left empty the
 field means the controller's defaults), each read like ``--set key=text``; the finish lies
 one fall-line gate step below the last pole. The run goes through the same bounded worker
@@ -28,8 +28,8 @@ __all__ = ["COURSE_BASE", "COURSE_FIELD_KEYS", "DEFAULT_DURATION_S", "DEFAULT_RA
            "course_config", "course_track"]
 
 #: The simulated time of a course form that leaves ``course.duration`` empty (the example's
-#: 20 s is above the cap). [s]
-DEFAULT_DURATION_S = 10.0
+#: 20 s is above the cap): long enough for the example's 10 gates (finished in 10.81 s). [s]
+DEFAULT_DURATION_S = 12.0
 
 #: The raw config a course form starts from: Reid et al. 2020's 10 m slalom, simulated for
 #: :data:`DEFAULT_DURATION_S`, without its ``[racer]`` gains (``racer.preset`` chooses them:
