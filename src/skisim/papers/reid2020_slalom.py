@@ -33,10 +33,10 @@ RACER_13M = {"preview_time": 0.13, "reference_frequency": 11.0, "balance_frequen
 
 #: The controller's gains on the 10 m course (``[racer]``, SI units, ``max_lean`` and
 #: ``max_slip`` in rad; the other gains are the defaults): a random search of thirteen gains
-#: (``max_slip`` among them), a local search around its best finisher, the one finisher of four
-#: that finished all of its +- 2 % neighbours, rounded to two digits (docs/validation/course.md,
-#: "The 10 m course finished"). Chosen for finishing, not for the field's figures; it finishes
-#: about half of its +- 3 % neighbours (the 13 m set all of them).
+#: (``max_slip`` among them), a local search around its best finisher, the one of three
+#: in-band finishers tried that finished all of its +- 2 % neighbours, rounded to two digits
+#: (docs/validation/course.md, "The 10 m course finished"). Chosen for finishing, not for the
+#: field's figures; it finishes 7 of 16 of its +- 3 % neighbours (the 13 m set 16 of 16).
 RACER_10M = {"preview_time": 0.19, "reference_frequency": 8.4, "balance_frequency": 7.0,
              "balance_damping": 1.2, "lateral_gain": 0.025, "heading_gain": 0.18,
              "plan_speed": 9.5, "speed_gain": 0.44, "max_lean": 1.15, "pole_clearance": 0.27,
