@@ -23,7 +23,7 @@ from typing import Literal
 from pydantic import ConfigDict, Field, model_validator
 
 from skisim.papers.reid2020_slalom import RACER_PRESETS
-from skisim.specs.course import MAX_COURSE_LENGTH, MAX_RHYTHM_GATES
+from skisim.specs.course import MAX_COURSE_LENGTH
 
 from .config import ConfigSection, FieldProblem, Quantity, register_section
 
@@ -53,18 +53,7 @@ class RhythmEntry(ConfigSection):
     count: int = 10
     first_x: Quantity("length", positive=True) = None
     first_pass: Literal["left", "right"] = "right"
-
-    @model_validator(mode="after")
-    def _check(self):
-        if self.count < 1:
-            raise FieldProblem("count", self.count, "must be a positive integer")
-        if self.count > MAX_RHYTHM_GATES:
-            raise FieldProblem("count", self.count,
-                               f"must be at most {MAX_RHYTHM_GATES} (the most gates of a "
-                               "rhythmic course)")
-        if self.offset >= self.gate_distance:
-            raise FieldProblem("offset", self.offset, "must be smaller than gate_distance")
-        return self
+    # count and offset are checked where the gates are made (rhythmic_gates, naming the field)
 
 
 class CourseSection(ConfigSection):
